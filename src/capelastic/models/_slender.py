@@ -299,6 +299,39 @@ class SlenderModel:
         return bead(self, pbar, **kw)
 
 
+    # ------------------------------------------------------------------ dynamics shorthands
+    def growth_rate(self, q, Oh: float):
+        """Growth rate omega(q) of the unstable branch (``eq:dispersion`` generalised); see
+        :func:`capelastic.solvers.dispersion.growth_rate`."""
+        from ..solvers.dispersion import growth_rate
+
+        return growth_rate(self, q, Oh)
+
+    def fastest_mode(self, Oh: float):
+        """Fastest-growing mode (q*, omega*, q_m) (``eq:star`` generalised)."""
+        from ..solvers.dispersion import fastest_mode
+
+        return fastest_mode(self, Oh)
+
+    def linear_spectrum(self, q, Oh: float, **kw):
+        """Numerical eigenvalues of the discretised linearised slender dynamics at wavenumber q."""
+        from ..solvers.dispersion import linear_spectrum
+
+        return linear_spectrum(self, q, Oh, **kw)
+
+    def evolve(self, **kw):
+        """Time-step the nonlinear slender equations (``eq:mass``, ``eq:momentum``)."""
+        from ..solvers.timestepping import evolve
+
+        return evolve(self, **kw)
+
+    def selected_state(self, Oh: float, **kw):
+        """Dynamically selected periodic equilibrium (period 2 pi / q*, cylinder's volume)."""
+        from ..solvers.selection import selected_state
+
+        return selected_state(self, Oh, **kw)
+
+
 # --------------------------------------------------------------------------- kernel kinds
 def _build_uniform(m: SlenderModel):
     P = m.uniform_pressure_expr

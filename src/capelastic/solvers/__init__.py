@@ -1,0 +1,1 @@
+"""Solvers: equilibria (coexistence, profiles), dynamics, eigenproblems."""
