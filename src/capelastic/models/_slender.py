@@ -172,8 +172,11 @@ class SlenderModel:
         A uniform cylinder of radius h is long-wave unstable iff :math:`\alpha > \alpha_s(h)`.
         """
         self._note("spinodal")
-        e = alpha_s_ * (1 - sp.diff(self.uniform_tension_expr, h))
-        return sp.cancel(e) if self._rational else sp.expand(e)
+        # From w directly (alpha-free, no cancellation); equals alpha (1 - T_u') identically,
+        # which the tests check as an independent route.
+        w = self.w_expr
+        e = (h * sp.diff(w, h, 2) - sp.diff(w, h)) / 2
+        return sp.cancel(e) if self._rational else e
 
     @cached_property
     def _rational(self) -> bool:
