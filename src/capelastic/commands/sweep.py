@@ -64,13 +64,17 @@ def run(args):
     with contextlib.ExitStack() as stack:
         client = None
         if args.backend == "dask":
+            import logging
+
             from dask.distributed import Client, LocalCluster
+
+            if not getattr(args, "verbose", 0):
+                # distributed logs cluster start/stop at INFO through the root handler: keep stderr quiet.
+                logging.getLogger("distributed").setLevel(logging.WARNING)
 
             if args.scheduler:
                 client = stack.enter_context(Client(args.scheduler))
             else:
-                import logging
-
                 cluster = stack.enter_context(LocalCluster(n_workers=max(args.jobs or 1, 1), threads_per_worker=1,
                                                            processes=True, dashboard_address=":0",
                                                            silence_logs=logging.WARNING))
