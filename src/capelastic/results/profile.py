@@ -1,0 +1,288 @@
+r"""Equilibrium profiles h(z) of the slender model (result object).
+
+A profile is stored as the panels of its rising monotone branch (Chebyshev series in the
+singularity-adapted variables of :mod:`capelastic.solvers.profiles`); the other branches follow by
+symmetry:
+
+* ``"periodic"``: turning points :math:`h_{min}` at :math:`z = 0` and :math:`h_{max}` at half the
+  wavelength, even and periodic;
+* ``"front"``: the COAS heteroclinic profile, rising from :math:`h_1` (:math:`z\to-\infty`) to
+  :math:`h_2` (:math:`z\to+\infty`), :math:`z = 0` at :math:`h = (h_1+h_2)/2`;
+* ``"bead"``: a solitary bead with its top at :math:`z = 0` on a thread at :math:`z\to\pm\infty`.
+
+Volumes are in units of :math:`\pi h_0^3` (so a unit cylinder has volume 1 per unit length).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from ._hdf5 import open_result, read_material, write_dataset, write_header
+
+_ARRAYS = ("kinds", "prm", "tt", "z0", "V0", "hend", "ch", "cz", "cZ", "cV", "ext_lo", "ext_hi")
+_SCALARS = ("z_lo", "z_hi", "V_total", "h_m", "n", "n_gauss", "error_estimate", "pbar", "Tbar")
+
+
+class Profile:
+    """Equilibrium profile (see module docstring).  Built by the solvers, not by hand."""
+
+    def __init__(self, model, kind: str, data: dict):
+        self.model = model
+        self.kind = kind
+        self.data = data
+        self._k = model.kernels("profile")
+
+    # ------------------------------------------------------------------ basic numbers
+    @property
+    def alpha(self) -> float:
+        return self.model.alpha
+
+    @property
+    def material(self):
+        return self.model.material
+
+    @property
+    def pbar(self) -> float:
+        """Pressure constant (paper's convention, ``nd_P``)."""
+        return self.data["pbar"]
+
+    @property
+    def Tbar(self) -> float:
+        """Tension constant (``nd_T``)."""
+        return self.data["Tbar"]
+
+    @property
+    def error_estimate(self) -> float:
+        """A posteriori bound on the quadrature error in z (trailing Chebyshev coefficients)."""
+        return self.data["error_estimate"]
+
+    @property
+    def half_period(self) -> float:
+        return self.data["z_hi"] - self.data["z_lo"]
+
+    @property
+    def wavelength(self) -> float:
+        """Period of a periodic profile (inf for fronts and solitary beads)."""
+        return 2 * self.half_period if self.kind == "periodic" else math.inf
+
+    @property
+    def h_min(self) -> float:
+        lo = self.data["lo"]
+        if lo[0] == "simple" or lo[2] == -math.inf:
+            return lo[1]
+        return float(self._rising(np.array([self.data["z_lo"]]))[0][0])
+
+    @property
+    def h_max(self) -> float:
+        hi = self.data["hi"]
+        if hi[0] == "simple" or hi[2] == -math.inf:
+            return hi[1]
+        return float(self._rising(np.array([self.data["z_hi"]]))[0][0])
+
+    @property
+    def sphericity(self) -> float:
+        r"""Sphericity :math:`\kappa h_{max}/2` at the top (1 for a sphere, 1/2 for a cylinder).
+
+        At a turning point :math:`h'' = F'(h_{max})/(2h_{max})`, so
+        :math:`\kappa h_{max}/2 = (2 - F'(h_{max}))/4` exactly.
+        """
+        hi = self.data["hi"]
+        if hi[0] == "cluster" and hi[2] == -math.inf:
+            return 0.5
+        return (2.0 - self._k._F1(self.h_max, self.pbar, self.model.par)) / 4.0
+
+    @property
+    def volume(self) -> float:
+        """Volume of one period in units of pi h0^3 (periodic profiles)."""
+        if self.kind != "periodic":
+            raise ValueError(f"volume per period is defined for periodic profiles, this is a {self.kind!r}; "
+                             "use volume_between(z0, z1)")
+        return 2.0 * self.data["V_total"]
+
+    # ------------------------------------------------------------------ evaluation
+    def _shift(self, zs: float) -> None:
+        d = self.data
+        d["z0"] = d["z0"] - zs
+        d["ext_lo"][5] -= zs
+        d["ext_hi"][5] -= zs
+        d["z_lo"] -= zs
+        d["z_hi"] -= zs
+
+    def _rising(self, zz):
+        d = self.data
+        zz = np.clip(np.asarray(zz, dtype=float), d["z_lo"], d["z_hi"])
+        return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"],
+                                    d["ch"], d["cZ"], d["cz"], d["n"], d["ext_lo"], d["ext_hi"], self.pbar,
+                                    self.model.par)
+
+    def _fold(self, z):
+        """Map z onto the rising branch: (z on branch, sign of h')."""
+        z = np.asarray(z, dtype=float)
+        if self.kind == "periodic":
+            L = self.wavelength
+            zr = np.mod(z - self.data["z_lo"], L) + self.data["z_lo"]
+            fall = zr > self.data["z_hi"]
+            return np.where(fall, 2 * self.data["z_hi"] - zr, zr), np.where(fall, -1.0, 1.0)
+        if self.kind == "bead":
+            return -np.abs(z), np.where(z > 0, -1.0, 1.0)
+        return z, np.ones_like(z)
+
+    def _eval(self, z):
+        z = np.asarray(z, dtype=float)
+        zz, sg = self._fold(z)
+        H, HZ, HZZ = self._rising(zz)
+        return H.reshape(z.shape), (HZ * sg.ravel()).reshape(z.shape), HZZ.reshape(z.shape)
+
+    def h(self, z):
+        """Radius h(z) (units h0), array in, array out."""
+        return self._eval(z)[0]
+
+    def slope(self, z):
+        """h'(z) from the profile's own series."""
+        return self._eval(z)[1]
+
+    def curvature(self, z):
+        r"""Twice the mean curvature :math:`\kappa = 1/(h\sqrt{1+h'^2}) - h''/(1+h'^2)^{3/2}`."""
+        H, HZ, HZZ = self._eval(z)
+        q = 1 + HZ**2
+        return 1 / (H * np.sqrt(q)) - HZZ / q**1.5
+
+    def _z_of_rising(self, hq):
+        d = self.data
+        gx, gw = np.polynomial.legendre.leggauss(d["n_gauss"])
+        return self._k.z_of_h(np.ascontiguousarray(np.asarray(hq, dtype=float).ravel()), d["kinds"], d["prm"],
+                              d["tt"], d["hend"], d["z0"], d["cZ"], d["n"], d["ext_lo"], d["ext_hi"], self.pbar,
+                              self.model.par, gx, gw)
+
+    def z_of(self, h, branch: str = "rising"):
+        """Position z(h) on a monotone branch: ``"rising"`` (h' > 0) or ``"falling"`` (mirror image).
+
+        Rising branch: ``[0, wavelength/2]`` for periodic profiles, ``z <= 0`` for beads, the whole
+        line for fronts.  nan outside the branch's range of radii.
+        """
+        h = np.asarray(h, dtype=float)
+        z = self._z_of_rising(h).reshape(h.shape)
+        if branch == "rising":
+            return z
+        if branch != "falling":
+            raise ValueError(f"branch={branch!r} must be 'rising' or 'falling'")
+        if self.kind == "periodic":
+            return self.wavelength - z
+        if self.kind == "bead":
+            return -z
+        raise ValueError("a front has a single (rising) branch")
+
+    def T(self, z):
+        """Tension evaluated from the profile itself, ``nd_T`` with h, h' of the profile (constant)."""
+        H, HZ, HZZ = self._eval(z)
+        T, _ = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.pbar, self.model.par)
+        return T.reshape(np.shape(z))
+
+    def pbar_of(self, z):
+        """Pressure evaluated from the profile itself, ``nd_P`` with h, h', h'' (constant)."""
+        H, HZ, HZZ = self._eval(z)
+        _, Pz = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.pbar, self.model.par)
+        return Pz.reshape(np.shape(z))
+
+    # ``pbar(z)`` in the issue's wording; pbar is also the constant, so offer both names
+    def pbar_z(self, z):
+        return self.pbar_of(z)
+
+    def volume_between(self, z0: float, z1: float, n: int = 400) -> float:
+        """Volume (units pi h0^3) between z0 and z1, composite Gauss-Legendre on h(z)^2."""
+        if not (math.isfinite(z0) and math.isfinite(z1)):
+            raise ValueError(f"z0={z0!r}, z1={z1!r} must be finite")
+        m = max(1, int(n // 16))
+        x, w = np.polynomial.legendre.leggauss(16)
+        edges = np.linspace(z0, z1, m + 1)
+        tot = 0.0
+        for a, b in zip(edges[:-1], edges[1:]):
+            zz = 0.5 * (a + b) + 0.5 * (b - a) * x
+            tot += 0.5 * (b - a) * float(np.sum(w * self.h(zz) ** 2))
+        return tot
+
+    def sample(self, n: int = 401, z_range=None):
+        """(z, h) table: one period, or the window that shows a front/bead."""
+        if z_range is None:
+            if self.kind == "periodic":
+                z_range = (0.0, self.wavelength)
+            else:
+                w = self._window()
+                z_range = (-w, w) if self.kind == "front" else (-w, w)
+        z = np.linspace(*z_range, n)
+        return z, self.h(z)
+
+    def _window(self) -> float:
+        # half-width beyond which the profile is within 1e-6 of its plateau(s)
+        d = self.data
+        slopes = [abs(e[6]) for e in (d["ext_lo"], d["ext_hi"]) if e[0] > 0.5]
+        base = max(abs(d["ext_lo"][5]), abs(d["ext_hi"][5]), 1.0)
+        return base + 14 * max(slopes + [1.0])
+
+    def summary(self) -> dict:
+        out = {"kind": self.kind, "alpha": self.alpha, "pbar": self.pbar, "Tbar": self.Tbar, "h_min": self.h_min,
+               "h_max": self.h_max, "sphericity": self.sphericity, "error_estimate": self.error_estimate,
+               "material": self.material.to_dict()}
+        if self.kind == "periodic":
+            out.update(wavelength=self.wavelength, volume=self.volume)
+        return out
+
+    def __repr__(self):
+        s = self.summary()
+        return (f"Profile({self.kind}, alpha={self.alpha:g}, pbar={self.pbar:.10g}, Tbar={self.Tbar:.10g}, "
+                f"h_min={s['h_min']:.6g}, h_max={s['h_max']:.6g})")
+
+    # ------------------------------------------------------------------ plots and files
+    def plot(self, ax=None, n: int = 801, **kw):
+        """Plot h and its mirror image -h (the thread's outline); returns (fig, ax)."""
+        import matplotlib.pyplot as plt
+
+        fig, ax = (plt.subplots(figsize=(7, 2.5)) if ax is None else (ax.figure, ax))
+        z, h = self.sample(n)
+        (line,) = ax.plot(z, h, **kw)
+        ax.plot(z, -h, color=line.get_color())
+        ax.set_xlabel(r"$\bar z$")
+        ax.set_ylabel(r"$\bar h$")
+        ax.set_aspect("equal", adjustable="datalim")
+        return fig, ax
+
+    def to_hdf5(self, path, n_sample: int = 1001) -> None:
+        """Write the profile (panels, constants, a sampled table, provenance) to HDF5."""
+        import h5py
+
+        d = self.data
+        with h5py.File(path, "w") as f:
+            params = {"alpha": self.alpha, "prestretch": self.model.prestretch, "profile_kind": self.kind,
+                      "pbar": self.pbar, "Tbar": self.Tbar, "h_min": self.h_min, "h_max": self.h_max,
+                      "sphericity": self.sphericity, "error_estimate": self.error_estimate,
+                      "ends": json.dumps({"lo": list(d["lo"]), "hi": list(d["hi"])})}
+            if self.kind == "periodic":
+                params.update(wavelength=self.wavelength, volume=self.volume)
+            write_header(f, "profile", material=self.material, params=params)
+            g = f.create_group("panels")
+            for k in _ARRAYS:
+                g.create_dataset(k, data=d[k])
+            for k in _SCALARS:
+                g.attrs[k] = d[k]
+            z, h = self.sample(n_sample)
+            write_dataset(f, "z", z, "h0", "axial position (current configuration)")
+            write_dataset(f, "h", h, "h0", "radius of the thread")
+
+    @classmethod
+    def from_hdf5(cls, path) -> "Profile":
+        from ..models import SlenderModel
+
+        with open_result(path, "profile") as f:
+            model = SlenderModel(read_material(f), alpha=float(f.attrs["alpha"]), prestretch=float(f.attrs["prestretch"]))
+            g = f["panels"]
+            data = {k: np.array(g[k]) for k in _ARRAYS}
+            for k in _SCALARS:
+                v = g.attrs[k]
+                data[k] = int(v) if k in ("n", "n_gauss") else float(v)
+            ends = json.loads(f.attrs["ends"])
+            data["lo"], data["hi"] = tuple(ends["lo"]), tuple(ends["hi"])
+            kind = str(f.attrs["profile_kind"])
+        return cls(model, kind, data)

@@ -1,0 +1,524 @@
+# Template: equilibrium profiles of the slender model by singularity-adapted quadrature.
+# Appended to a generated kernel module that defines E0..E3(h, par) (elastic energy with the paper's
+# pressure offset and its derivatives) and P(h, par).  Only math/numpy/numba are used.
+#
+# The tension first integral (nd_T) gives h'^2 = f(h) = F (2h + D) / D^2 with
+#     F(h) = 2h - T + E(h) - pbar h^2,   D = 2h - F = 2h / sqrt(1 + h'^2) > 0,
+# so z(h) = int dh / sqrt(f).  The singular ends of the quadrature are removed analytically:
+#   kind 0: plain panel in h (F bounded away from 0);
+#   kind 1: simple root r (turning point): h = r + sig s^2, F/(h - r) = int_0^1 F'(r + t(h-r)) dt;
+#   kind 2: cluster at a critical point c of F (F'(c) = 0, F(c) = -eps <= 0): double root (eps = 0,
+#           COAS plateau, z -> infinity) or two nearby simple roots (eps > 0, long thread).  With
+#           y = sig (h - c) sqrt(M(h)), M = int_0^1 (1-t) F''(c + t(h-c)) dt (Taylor remainder: no
+#           cancellation), F = y^2 - eps exactly, and v = log(y + sqrt(y^2 - eps)) gives
+#           dz/dv = D / (y_h sqrt(2h + D)), smooth and -> const as y -> 0.  eps is carried as
+#           ell = log(eps) so that exponentially small eps (threads of selected states) is exact.
+# Each panel holds Chebyshev series of h(t), dz/dt, z(t) and V(t) = int h^2 dz (volume / pi).
+
+PANEL_W = 12  # columns of the panel parameter table
+
+
+@nb.njit(cache=True)
+def _F(x, pb, T, par):
+    return 2.0 * x - T + E0(x, par) - pb * x * x
+
+
+@nb.njit(cache=True)
+def _F1(x, pb, par):
+    return 2.0 + E1(x, par) - 2.0 * pb * x
+
+
+@nb.njit(cache=True)
+def _F2(x, pb, par):
+    return E2(x, par) - 2.0 * pb
+
+
+@nb.njit(cache=True)
+def _M(c, x, pb, par, gx, gw):
+    # M(h) = int_0^1 (1 - t) F''(c + t x) dt and dM/dh = int_0^1 (1 - t) t F'''(c + t x) dt, x = h - c
+    m = 0.0
+    dm = 0.0
+    for i in range(gx.shape[0]):
+        t = 0.5 * (gx[i] + 1.0)
+        w = 0.5 * gw[i]
+        hh = c + t * x
+        m += w * (1.0 - t) * _F2(hh, pb, par)
+        dm += w * (1.0 - t) * t * E3(hh, par)
+    return m, dm
+
+
+@nb.njit(cache=True)
+def _Monly(c, x, pb, par, gx, gw):
+    m = 0.0
+    for i in range(gx.shape[0]):
+        t = 0.5 * (gx[i] + 1.0)
+        m += 0.5 * gw[i] * (1.0 - t) * _F2(c + t * x, pb, par)
+    return m
+
+
+@nb.njit(cache=True)
+def _Fr(r, x, pb, par, gx, gw):
+    # F(h) / (h - r) = int_0^1 F'(r + t x) dt for a root r of F, x = h - r
+    s = 0.0
+    for i in range(gx.shape[0]):
+        t = 0.5 * (gx[i] + 1.0)
+        s += 0.5 * gw[i] * _F1(r + t * x, pb, par)
+    return s
+
+
+@nb.njit(cache=True)
+def root_F(a, b, pb, T, par):
+    # Bracketed root of F on [a, b] (Illinois regula falsi, then bisection safeguard).
+    fa = _F(a, pb, T, par)
+    fb = _F(b, pb, T, par)
+    if fa == 0.0:
+        return a
+    if fb == 0.0:
+        return b
+    if fa * fb > 0.0:
+        return math.nan
+    side = 0
+    for it in range(300):
+        c = (a * fb - b * fa) / (fb - fa)
+        if not (min(a, b) < c < max(a, b)):
+            c = 0.5 * (a + b)
+        fc = _F(c, pb, T, par)
+        if fc == 0.0 or abs(b - a) <= 4e-16 * abs(c):
+            return c
+        if fc * fb < 0.0:
+            a = b
+            fa = fb
+            b = c
+            fb = fc
+            side = 0
+        else:
+            b = c
+            fb = fc
+            if side == 1:
+                fa *= 0.5
+            side = 1
+    return 0.5 * (a + b)
+
+
+@nb.njit(cache=True)
+def root_F1(a, b, pb, par):
+    # Bracketed root of F' = 2h (P(h) - pbar) on [a, b]: a critical point of F (a uniform state).
+    fa = _F1(a, pb, par)
+    fb = _F1(b, pb, par)
+    if fa * fb > 0.0:
+        return math.nan
+    for it in range(200):
+        c = 0.5 * (a + b)
+        fc = _F1(c, pb, par)
+        if fc == 0.0 or abs(b - a) <= 4e-16 * abs(c):
+            return c
+        if fc * fa < 0.0:
+            b = c
+            fb = fc
+        else:
+            a = c
+            fa = fc
+    return 0.5 * (a + b)
+
+
+@nb.njit(cache=True)
+def _cheb_coeffs(f, out):
+    n = f.shape[0]
+    for k in range(n):
+        s = 0.0
+        for j in range(n):
+            s += f[j] * math.cos(math.pi * k * (j + 0.5) / n)
+        out[k] = s * (2.0 / n) if k > 0 else s / n
+
+
+@nb.njit(cache=True)
+def _cheb_integrate(a, out, scale):
+    # out (len n+1): coefficients of int_{-1}^{x} sum a_k T_k, times scale (= dt/dx)
+    n = a.shape[0]
+    for k in range(n + 1):
+        out[k] = 0.0
+    for k in range(1, n + 1):
+        am = a[k - 1] * (2.0 if k - 1 == 0 else 1.0)
+        ap = a[k + 1] if k + 1 < n else 0.0
+        out[k] = (am - ap) / (2.0 * k) * scale
+    s = 0.0
+    for k in range(1, n + 1):
+        s += out[k] * (1.0 if k % 2 == 0 else -1.0)
+    out[0] = -s
+
+
+@nb.njit(cache=True)
+def _clenshaw(c, n, x):
+    b1 = 0.0
+    b2 = 0.0
+    for k in range(n - 1, 0, -1):
+        b0 = 2.0 * x * b1 - b2 + c[k]
+        b2 = b1
+        b1 = b0
+    return x * b1 - b2 + c[0]
+
+
+@nb.njit(cache=True)
+def _clenshaw_d(c, n, x):
+    # value, first and second derivative (w.r.t. x) of a Chebyshev series (recurrences for T_k'', T_k')
+    t0 = 1.0
+    t1 = x
+    d0 = 0.0
+    d1 = 1.0
+    s0 = 0.0
+    s1 = 0.0
+    val = c[0] + (c[1] * x if n > 1 else 0.0)
+    der = c[1] if n > 1 else 0.0
+    sec = 0.0
+    for k in range(2, n):
+        t2 = 2.0 * x * t1 - t0
+        d2 = 2.0 * t1 + 2.0 * x * d1 - d0
+        s2 = 4.0 * d1 + 2.0 * x * s1 - s0
+        val += c[k] * t2
+        der += c[k] * d2
+        sec += c[k] * s2
+        t0, t1 = t1, t2
+        d0, d1 = d1, d2
+        s0, s1 = s1, s2
+    return val, der, sec
+
+
+@nb.njit(cache=True)
+def _v_to_y(v, ell):
+    # y = (e^v + eps e^-v) / 2 with eps = e^ell (ell = -inf for a double root)
+    if ell == -math.inf:
+        return 0.5 * math.exp(v)
+    return 0.5 * (math.exp(v) + math.exp(ell - v))
+
+
+@nb.njit(cache=True)
+def _cluster_h(c, sig, y, xg, pb, par, gx, gw):
+    # Solve y = x sqrt(M(c + sig x)) for x >= 0 by Newton (x from the initial guess xg).
+    x = xg
+    for it in range(60):
+        m, dm = _M(c, sig * x, pb, par, gx, gw)
+        sm = math.sqrt(m)
+        r = x * sm - y
+        d = sm + x * sig * dm / (2.0 * sm)
+        dx = r / d
+        x -= dx
+        if x < 0.0:
+            x = 0.5 * (x + dx)
+        if abs(dx) <= 2e-16 * (abs(x) + 1e-300):
+            break
+    return c + sig * x, x
+
+
+@nb.njit(cache=True)
+def _node_values(kind, prm, t, pb, T, par, gx, gw, xg):
+    # h, dh/dt, dz/dt at variable value t for a panel of the given kind and parameters.
+    if kind == 0:
+        h = t
+        F = _F(h, pb, T, par)
+        D = 2.0 * h - F
+        return h, 1.0, D / math.sqrt(F * (2.0 * h + D)), 0.0
+    if kind == 1:
+        r = prm[0]
+        sig = prm[1]
+        h = r + sig * t * t
+        fr = sig * _Fr(r, h - r, pb, par, gx, gw)
+        F = t * t * fr
+        D = 2.0 * h - F
+        return h, 2.0 * sig * t, 2.0 * sig * D / math.sqrt(fr * (2.0 * h + D)), 0.0
+    if kind == 3:
+        # double root at c, variable xi = log|h - c|: h = c + sig e^xi, F = x^2 M(x) exactly
+        c = prm[0]
+        sig = prm[1]
+        x = math.exp(t)
+        h = c + sig * x
+        m = _Monly(c, sig * x, pb, par, gx, gw)
+        D = 2.0 * h - x * x * m
+        return h, sig * x, sig * D / math.sqrt(m * (2.0 * h + D)), x
+    # kind 2
+    c = prm[0]
+    sig = prm[1]
+    ell = prm[2]
+    y = _v_to_y(t, ell)
+    h, x = _cluster_h(c, sig, y, xg, pb, par, gx, gw)
+    m, dm = _M(c, sig * x, pb, par, gx, gw)
+    sm = math.sqrt(m)
+    yh = sig * sm + x * dm / (2.0 * sm)  # dy/dh
+    F = y * y - (0.0 if ell == -math.inf else math.exp(ell))
+    D = 2.0 * h - F
+    dzdv = D / (yh * math.sqrt(2.0 * h + D))
+    sF = math.sqrt(max(F, 0.0))
+    return h, sF / yh, dzdv, x
+
+
+@nb.njit(cache=True)
+def build_panel(kind, prm, t0, t1, n, pb, T, par, gx, gw, row):
+    # Fill one panel row: [kind, prm0..2, t0, t1, z0(0), V0(0), ...] and its series.
+    hv = np.empty(n)
+    zt = np.empty(n)
+    vt = np.empty(n)
+    xg = prm[3]
+    yg = _v_to_y(t1, prm[2]) if kind == 2 else 1.0
+    for j in range(n):
+        xj = math.cos(math.pi * (j + 0.5) / n)
+        tj = 0.5 * (t0 + t1) + 0.5 * (t1 - t0) * xj
+        # nodes run from t1 down to t0: x scales like y, so the previous ratio x/y is a good guess
+        if kind == 2:
+            yj = _v_to_y(tj, prm[2])
+            xg = xg * (yj / yg)
+            yg = yj
+        h, dh, dz, x = _node_values(kind, prm, tj, pb, T, par, gx, gw, xg)
+        if kind == 2:
+            xg = x
+            hv[j] = x / yg  # q = x / y = 1/sqrt(M): smooth and slowly varying, unlike h(v) ~ e^v
+        else:
+            hv[j] = h
+        zt[j] = dz
+        vt[j] = h * h * dz
+    ch = np.empty(n)
+    cz = np.empty(n)
+    cv = np.empty(n)
+    _cheb_coeffs(hv, ch)
+    _cheb_coeffs(zt, cz)
+    _cheb_coeffs(vt, cv)
+    cZ = np.empty(n + 1)
+    cV = np.empty(n + 1)
+    _cheb_integrate(cz, cZ, 0.5 * (t1 - t0))
+    _cheb_integrate(cv, cV, 0.5 * (t1 - t0))
+    ok = True
+    for j in range(n):
+        if not (math.isfinite(hv[j]) and math.isfinite(zt[j])):
+            ok = False
+    # a posteriori error estimate: size of the last two coefficients of dz/dt times the panel length
+    err = (abs(cz[n - 1]) + abs(cz[n - 2])) * abs(t1 - t0)
+    return ch, cz, cZ, cV, ok, err
+
+
+@nb.njit(cache=True)
+def panel_edges_cluster(v0, va, vspan):
+    # Graded panel edges in v from va down to max(v0, va - vspan): lengths 1/4, 1/4, 1/2, 1, 2, ...
+    # (short near the top, where y = O(1) and the map h(v) bends; long in the exponential tail)
+    edges = np.empty(64)
+    edges[0] = va
+    k = 1
+    L = 0.25
+    lo = max(v0, va - vspan)
+    while edges[k - 1] > lo and k < 63:
+        e = edges[k - 1] - L
+        if k >= 2:
+            L *= 2.0
+        if e < lo + 1e-3:
+            e = lo
+        edges[k] = e
+        k += 1
+    return edges[:k][::-1].copy()
+
+
+@nb.njit(cache=True)
+def cluster_v(c, sig, ell, h, pb, par, gx, gw):
+    # v(h) for a cluster end (inverse of the panel map)
+    x = sig * (h - c)
+    m, dm = _M(c, sig * x, pb, par, gx, gw)
+    y = x * math.sqrt(m)
+    eps = 0.0 if ell == -math.inf else math.exp(ell)
+    F = max(y * y - eps, 0.0)
+    return math.log(y + math.sqrt(F))
+
+
+@nb.njit(cache=True)
+def cluster_slope(c, sig, pb, par):
+    # dz/dv in the limit y -> 0: sig sqrt(2c / F''(c)) (inverse exponential rate of approach)
+    return sig * math.sqrt(2.0 * c / _F2(c, pb, par))
+
+
+@nb.njit(cache=True)
+def eval_series(row_c, n, t0, t1, t):
+    x = (2.0 * t - t0 - t1) / (t1 - t0)
+    return _clenshaw(row_c, n, x)
+
+
+@nb.njit(cache=True)
+def eval_series_d(row_c, n, t0, t1, t):
+    x = (2.0 * t - t0 - t1) / (t1 - t0)
+    s = 2.0 / (t1 - t0)
+    v, d, dd = _clenshaw_d(row_c, n, x)
+    return v, d * s, dd * s * s
+
+
+@nb.njit(cache=True)
+def solve_t(cZ, n, t0, t1, z0, z, cz):
+    # t on [t0, t1] with z0 + Z(t) = z: safeguarded Newton on the integrated series.
+    lo = t0
+    hi = t1
+    zlo = z0 + eval_series(cZ, n + 1, t0, t1, t0)
+    zhi = z0 + eval_series(cZ, n + 1, t0, t1, t1)
+    inc = zhi > zlo
+    t = t0 + (t1 - t0) * (z - zlo) / (zhi - zlo) if zhi != zlo else 0.5 * (t0 + t1)
+    t = min(max(t, t0), t1)
+    for it in range(100):
+        f = z0 + eval_series(cZ, n + 1, t0, t1, t) - z
+        if (f < 0.0) == inc:
+            lo = t
+        else:
+            hi = t
+        d = eval_series(cz, n, t0, t1, t)
+        tn = t - f / d if d != 0.0 else 0.5 * (lo + hi)
+        if not (min(lo, hi) <= tn <= max(lo, hi)):
+            tn = 0.5 * (lo + hi)
+        if abs(tn - t) <= 1e-15 * (abs(t) + abs(t1 - t0)):
+            return tn
+        t = tn
+    return t
+
+
+@nb.njit(cache=True)
+def eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z):
+    # h(z) on the panels (z inside the covered range), with h', h'' from the series.
+    npan = kinds.shape[0]
+    for p in range(npan):
+        za = z0[p]
+        zb = z0[p] + eval_series(cZ[p], n + 1, tt[p, 0], tt[p, 1], tt[p, 1])
+        if min(za, zb) <= z <= max(za, zb) or p == npan - 1:
+            t = solve_t(cZ[p], n, tt[p, 0], tt[p, 1], z0[p], z, cz[p])
+            h, ht, htt = eval_series_d(ch[p], n, tt[p, 0], tt[p, 1], t)
+            zt, ztt, _ = eval_series_d(cz[p], n, tt[p, 0], tt[p, 1], t)
+            if kinds[p] == 0:
+                h = t
+                ht = 1.0
+                htt = 0.0
+            elif kinds[p] == 1:
+                h = prm[p, 0] + prm[p, 1] * t * t
+                ht = 2.0 * prm[p, 1] * t
+                htt = 2.0 * prm[p, 1]
+            elif kinds[p] == 3:
+                x = math.exp(t)
+                h = prm[p, 0] + prm[p, 1] * x
+                ht = prm[p, 1] * x
+                htt = ht
+            else:
+                # h = c + sig y(v) q(v), y = (e^v + eps e^-v)/2 exactly, q from the series
+                q, qt, qtt = h, ht, htt
+                y = _v_to_y(t, prm[p, 2])
+                yv = y - (0.0 if prm[p, 2] == -math.inf else math.exp(prm[p, 2] - t))
+                sig = prm[p, 1]
+                h = prm[p, 0] + sig * y * q
+                ht = sig * (yv * q + y * qt)
+                htt = sig * (y * q + 2.0 * yv * qt + y * qtt)
+            hz = ht / zt
+            hzz = (htt - hz * ztt) / (zt * zt)
+            return h, hz, hzz, p
+    return math.nan, math.nan, math.nan, -1
+
+
+@nb.njit(cache=True)
+def eval_profile(zq, kinds, prm, tt, z0, ch, cZ, cz, n, ext_lo, ext_hi, pb, par):
+    # h, h', h'' at the points zq of the rising branch: panels, plus the flat cluster extensions
+    # (z below ext_lo[5] or above ext_hi[5]) where dz/dv is constant to rounding.
+    # ext = [active, c, sig, ell, v_edge, z_edge, slope, Mc]
+    m = zq.shape[0]
+    H = np.empty(m)
+    HZ = np.empty(m)
+    HZZ = np.empty(m)
+    for i in range(m):
+        z = zq[i]
+        ext = ext_lo
+        use = ext_lo[0] > 0.5 and z < ext_lo[5]
+        if not use and ext_hi[0] > 0.5 and z > ext_hi[5]:
+            ext = ext_hi
+            use = True
+        if use:
+            c = ext[1]
+            sig = ext[2]
+            ell = ext[3]
+            v = ext[4] + (z - ext[5]) / ext[6]
+            if ext[0] > 1.5:
+                # double root in xi = log|h - c|: h = c + sig e^xi exactly
+                x = math.exp(v)
+                H[i] = c + sig * x
+                HZ[i] = sig * x / ext[6]
+                HZZ[i] = sig * x / (ext[6] * ext[6])
+                continue
+            if ell != -math.inf and v < 0.5 * ell:
+                v = 0.5 * ell  # at the turning point (callers reflect periodic orbits before)
+            y = _v_to_y(v, ell)
+            sM = math.sqrt(ext[7])
+            eps = 0.0 if ell == -math.inf else math.exp(ell)
+            sF = math.sqrt(max(y * y - eps, 0.0))
+            H[i] = c + sig * y / sM
+            HZ[i] = sig * sF / sM / ext[6]
+            HZZ[i] = sig * y / sM / (ext[6] * ext[6])
+        else:
+            h, hz, hzz, p = eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z)
+            H[i] = h
+            HZ[i] = hz
+            HZZ[i] = hzz
+    return H, HZ, HZZ
+
+
+@nb.njit(cache=True)
+def z_of_h(hq, kinds, prm, tt, hend, z0, cZ, n, ext_lo, ext_hi, pb, par, gx, gw):
+    # z(h) on the rising branch; hend[p] = (h at t0, h at t1).  nan outside the branch.
+    m = hq.shape[0]
+    out = np.empty(m)
+    npan = kinds.shape[0]
+    for i in range(m):
+        h = hq[i]
+        out[i] = math.nan
+        found = False
+        for p in range(npan):
+            a = min(hend[p, 0], hend[p, 1])
+            b = max(hend[p, 0], hend[p, 1])
+            if a <= h <= b:
+                k = kinds[p]
+                if k == 0:
+                    t = h
+                elif k == 1:
+                    t = math.sqrt(max(prm[p, 1] * (h - prm[p, 0]), 0.0))
+                elif k == 3:
+                    t = math.log(max(prm[p, 1] * (h - prm[p, 0]), 1e-300))
+                else:
+                    t = cluster_v(prm[p, 0], prm[p, 1], prm[p, 2], h, pb, par, gx, gw)
+                t = min(max(t, tt[p, 0]), tt[p, 1])
+                out[i] = z0[p] + eval_series(cZ[p], n + 1, tt[p, 0], tt[p, 1], t)
+                found = True
+                break
+        if found:
+            continue
+        for e in range(2):
+            ext = ext_lo if e == 0 else ext_hi
+            if ext[0] < 0.5:
+                continue
+            c = ext[1]
+            sig = ext[2]
+            x = sig * (h - c)
+            if x < 0.0:
+                continue
+            if ext[0] > 1.5:
+                if 0.0 < x <= math.exp(ext[4]) * (1.0 + 1e-12):
+                    out[i] = ext[5] + ext[6] * (math.log(x) - ext[4])
+                    break
+                continue
+            # only the part of the branch between the cluster and the panel edge
+            yedge = _v_to_y(ext[4], ext[3])
+            y = x * math.sqrt(ext[7])
+            if y <= yedge * (1.0 + 1e-12):
+                eps = 0.0 if ext[3] == -math.inf else math.exp(ext[3])
+                if y * y >= eps:
+                    v = math.log(y + math.sqrt(y * y - eps))
+                    out[i] = ext[5] + ext[6] * (v - ext[4])
+                break
+    return out
+
+
+@nb.njit(cache=True)
+def tension_pressure(H, HZ, HZZ, pb, par):
+    # T(z) from nd_T and pbar(z) from nd_P, evaluated on the profile's own h, h', h''.
+    m = H.shape[0]
+    T = np.empty(m)
+    Pz = np.empty(m)
+    for i in range(m):
+        h = H[i]
+        q = 1.0 + HZ[i] * HZ[i]
+        sq = math.sqrt(q)
+        T[i] = 2.0 * h / sq + E0(h, par) - pb * h * h
+        Pz[i] = 1.0 / (h * sq) - HZZ[i] / (q * sq) + (P(h, par) - 1.0 / h)
+    return T, Pz

@@ -1,0 +1,347 @@
+r"""Equilibrium profiles of the slender model ("equilibrium shooting" by quadrature).
+
+The tension first integral ``nd_T`` gives the slope as a function of the radius,
+
+.. math:: h'^2 = f(h) = \frac{F\,(2h + D)}{D^2}, \qquad F(h) = 2h - \bar T + E(h) - \bar p h^2,
+          \qquad D = 2h - F = \frac{2h}{\sqrt{1+h'^2}},
+
+so a profile is the quadrature :math:`z(h) = \int \mathrm dh/\sqrt{f}` between turning points
+(roots of F).  The critical points of F are the uniform states of the same pressure,
+:math:`F'(h) = 2h\,(P(h) - \bar p)`, and :math:`F(c) = T_u(c) - \bar T` there.  Three kinds of ends
+occur and each is removed analytically (see ``_profile_template.py``):
+
+* a simple root (turning point of a bead or periodic state): :math:`h = r \pm s^2`;
+* a double root (COAS plateau, BOAS thread of a solitary bead): ``F = y^2`` with
+  :math:`y = (h - c)\sqrt{M(h)}`, :math:`M` the Taylor remainder of F, and :math:`v = \log y`:
+  z is linear in v far from the bead and the exponential approach is exact;
+* a near-double root (a long thread, :math:`\epsilon = \bar T - T_u(c)` tiny): the same map with
+  :math:`F = y^2 - \epsilon` and :math:`v = \log(y + \sqrt{y^2 - \epsilon})`; :math:`\epsilon` is
+  carried as :math:`\log\epsilon`, so exponentially long threads are represented exactly.
+
+Between the ends, Chebyshev panels in the adapted variable carry :math:`h`, :math:`\mathrm dz/\mathrm dt`,
+:math:`z` and the volume; :math:`h(z)` is found by safeguarded Newton on the integrated series.  No
+ODE is integrated, so there is no error growth at the saddle points of the profile equation.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import AdmissibilityError, NoSolutionError
+from ..models import register_kernel_kind
+from ..models._slender import SlenderModel, _build_profile
+from ..results.profile import Profile
+
+TEMPLATE = Path(__file__).with_name("_profile_template.py")
+register_kernel_kind("profile", ("E0", "E1", "E2", "E3", "P", "g"), _build_profile, templates=(TEMPLATE,))
+
+#: Default Chebyshev nodes per panel and Gauss-Legendre nodes of the Taylor-remainder integrals.
+N_CHEB = 24
+N_GAUSS = 20
+#: Span in v = log y of the graded panels at a plateau: beyond it dz/dv is constant to e^-40.
+V_SPAN = 40.0
+
+_GL: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _gauss(k: int):
+    if k not in _GL:
+        _GL[k] = np.polynomial.legendre.leggauss(k)
+    return _GL[k]
+
+
+class End:
+    """End of a monotone branch: a simple root ``r`` or a cluster at critical point ``c`` with
+    ``ell = log(eps)`` (``-inf`` for a double root)."""
+
+    __slots__ = ("kind", "anchor", "ell")
+
+    def __init__(self, kind: str, anchor: float, ell: float = -math.inf):
+        self.kind, self.anchor, self.ell = kind, float(anchor), float(ell)
+
+    def __repr__(self):
+        return f"End({self.kind!r}, {self.anchor!r}, ell={self.ell!r})"
+
+
+def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End, *, n: int = N_CHEB,
+                 n_gauss: int = N_GAUSS, theta: float = 0.35, vspan: float = V_SPAN) -> dict:
+    """Panels of the rising branch from ``lo`` to ``hi`` (z increasing with h).
+
+    Returns a dict of arrays (the data of :class:`~capelastic.results.profile.Profile`).
+    """
+    k = model.kernels("profile")
+    par = model.par
+    gx, gw = _gauss(n_gauss)
+    a, b = lo.anchor, hi.anchor
+    span = b - a
+    hm = k.root_F1(a + 1e-9 * span, b - 1e-9 * span, pbar, par)
+    if not math.isfinite(hm):
+        raise NoSolutionError(f"(pbar={pbar!r}, Tbar={Tbar!r}): no maximum of h'^2 between {a:.6g} and {b:.6g}")
+    specs = []  # (kind, prm[4], t0, t1, direction of z with t)
+    ext_lo = np.zeros(8)
+    ext_hi = np.zeros(8)
+
+    def cluster_panels(c, sig, ell, h_edge):
+        Mc = 0.5 * k._F2(c, pbar, par)
+        if not Mc > 0:
+            raise NoSolutionError(f"uniform state h={c!r} is not a minimum of F (F''={2 * Mc!r}): not a thread/plateau")
+        slope = k.cluster_slope(c, sig, pbar, par)
+        if ell == -math.inf:
+            # double root: panels in xi = log|h - c|, no inversion needed
+            xi = math.log(abs(h_edge - c))
+            edges = k.panel_edges_cluster(-math.inf, xi, vspan)
+            out = [(3, [c, sig, ell, 0.0], e0, e1) for e0, e1 in zip(edges[:-1], edges[1:])]
+            return out, np.array([2.0, c, sig, ell, edges[0], 0.0, slope, Mc])
+        v_edge = k.cluster_v(c, sig, ell, h_edge, pbar, par, gx, gw)
+        v0 = 0.5 * ell if ell > -math.inf else -math.inf
+        if not v_edge > v0:
+            raise NoSolutionError(f"thread turning point beyond the panel edge (c={c!r}, log eps={ell!r})")
+        edges = k.panel_edges_cluster(v0, v_edge, vspan)
+        out = []
+        for e0, e1 in zip(edges[:-1], edges[1:]):
+            yg = k._v_to_y(e1, ell)
+            out.append((2, [c, sig, ell, yg / math.sqrt(Mc)], e0, e1))
+        ext = np.array([1.0 if edges[0] > v0 else 0.0, c, sig, ell, edges[0], 0.0, slope, Mc])
+        return out, ext
+
+    # lower piece, sigma = +1: z increases with t in every panel
+    if lo.kind == "simple":
+        sm = math.sqrt(hm - a)
+        specs += [(1, [a, 1.0, 0.0, 0.0], 0.0, 0.5 * sm, 1), (1, [a, 1.0, 0.0, 0.0], 0.5 * sm, sm, 1)]
+    else:
+        ha = a + theta * (hm - a)
+        cp, ext_lo = cluster_panels(a, 1.0, lo.ell, ha)
+        specs += [(kd, prm, t0, t1, 1) for kd, prm, t0, t1 in cp]
+        hq = 0.5 * (ha + hm)
+        specs += [(0, [0.0] * 4, ha, hq, 1), (0, [0.0] * 4, hq, hm, 1)]
+    # upper piece, sigma = -1: ordered by increasing h, z decreases with t in s- and v-panels
+    if hi.kind == "simple":
+        sm = math.sqrt(b - hm)
+        specs += [(1, [b, -1.0, 0.0, 0.0], 0.5 * sm, sm, -1), (1, [b, -1.0, 0.0, 0.0], 0.0, 0.5 * sm, -1)]
+    else:
+        hb = b - theta * (b - hm)
+        hq = 0.5 * (hm + hb)
+        specs += [(0, [0.0] * 4, hm, hq, 1), (0, [0.0] * 4, hq, hb, 1)]
+        cp, ext_hi = cluster_panels(b, -1.0, hi.ell, hb)
+        specs += [(kd, prm, t0, t1, -1) for kd, prm, t0, t1 in reversed(cp)]
+
+    npan = len(specs)
+    kinds = np.empty(npan, dtype=np.int64)
+    prm = np.zeros((npan, 4))
+    tt = np.empty((npan, 2))
+    z0 = np.empty(npan)
+    V0 = np.empty(npan)
+    hend = np.empty((npan, 2))
+    ch = np.empty((npan, n))
+    cz = np.empty((npan, n))
+    cZ = np.empty((npan, n + 1))
+    cV = np.empty((npan, n + 1))
+    err = 0.0
+    zrun = 0.0
+    Vrun = 0.0
+    for p, (kd, pr, t0, t1, d) in enumerate(specs):
+        pr = np.asarray(pr, dtype=np.float64)
+        c_h, c_z, c_Z, c_V, ok, e = k.build_panel(kd, pr, t0, t1, n, pbar, Tbar, par, gx, gw, 0)
+        if not ok:
+            raise NoSolutionError(
+                f"(pbar={pbar!r}, Tbar={Tbar!r}): the profile leaves the physical range on [{t0:.6g}, {t1:.6g}] "
+                "(h'^2 < 0 or an overhang, D <= 0)"
+            )
+        kinds[p], prm[p], tt[p] = kd, pr, (t0, t1)
+        ch[p], cz[p], cZ[p], cV[p] = c_h, c_z, c_Z, c_V
+        Zt1 = k.eval_series(c_Z, n + 1, t0, t1, t1)
+        Vt1 = k.eval_series(c_V, n + 1, t0, t1, t1)
+        if d > 0:
+            z0[p], V0[p] = zrun, Vrun
+            zrun, Vrun = zrun + Zt1, Vrun + Vt1
+        else:
+            z0[p], V0[p] = zrun - Zt1, Vrun - Vt1
+            zrun, Vrun = z0[p], V0[p]
+        if kd == 3:
+            hend[p] = (pr[0] + pr[1] * math.exp(t0), pr[0] + pr[1] * math.exp(t1))
+        elif kd == 2:
+            hend[p] = [pr[0] + pr[1] * k._v_to_y(t, pr[2]) * k.eval_series(c_h, n, t0, t1, t) for t in (t0, t1)]
+        elif kd == 0:
+            hend[p] = (t0, t1)
+        elif kd == 1:
+            hend[p] = (pr[0] + pr[1] * t0 * t0, pr[0] + pr[1] * t1 * t1)
+        err = max(err, e)
+    if lo.kind == "cluster":
+        ext_lo[5] = z0[0]
+    if hi.kind == "cluster":
+        ext_hi[5] = zrun
+    # z at the two ends of the branch (turning points; +-inf at double roots)
+    z_lo = _end_z(lo, ext_lo, 0.0)
+    z_hi = _end_z(hi, ext_hi, zrun)
+    return dict(kinds=kinds, prm=prm, tt=tt, z0=z0, V0=V0, hend=hend, ch=ch, cz=cz, cZ=cZ, cV=cV,
+                ext_lo=ext_lo, ext_hi=ext_hi, z_lo=z_lo, z_hi=z_hi, V_total=Vrun, h_m=hm, n=n,
+                n_gauss=n_gauss, error_estimate=err, pbar=float(pbar), Tbar=float(Tbar),
+                lo=(lo.kind, lo.anchor, lo.ell), hi=(hi.kind, hi.anchor, hi.ell))
+
+
+def _end_z(end: End, ext, z_panel_end):
+    if end.kind == "simple":
+        return z_panel_end
+    if end.ell == -math.inf:
+        return -math.inf if ext[2] > 0 else math.inf
+    if ext[0] < 0.5:  # panels reach the turning point
+        return z_panel_end
+    v0 = 0.5 * end.ell
+    return ext[5] + ext[6] * (v0 - ext[4])
+
+
+# ------------------------------------------------------------------------------ public solvers
+def coexistence_profile(model: SlenderModel, *, n: int = N_CHEB, n_gauss: int = N_GAUSS) -> Profile:
+    r"""The COAS front: the heteroclinic profile from the thread :math:`h_1` to the cylinder :math:`h_2`.
+
+    Both plateaus are double roots of :math:`h'^2` and are factored out exactly, so
+    :math:`h(z)` is accurate to ~1e-13 including the exponential approach to the plateaus.
+    The origin :math:`z = 0` is where :math:`h = (h_1 + h_2)/2`.
+    """
+    from .coexistence import coexistence
+
+    co = coexistence(model)
+    data = build_branch(model, co.pbar, co.Tbar, End("cluster", co.h1), End("cluster", co.h2), n=n, n_gauss=n_gauss)
+    prof = Profile(model=model, kind="front", data=data)
+    prof._shift(float(prof._z_of_rising(np.array([0.5 * (co.h1 + co.h2)]))[0]))
+    return prof
+
+
+def _thread_state(model: SlenderModel, pbar: float) -> float:
+    """Thin stable uniform state with pressure pbar (the thread of a bead)."""
+    from scipy.optimize import brentq
+
+    from .coexistence import _scan_range, spinodal_radii
+
+    hs1, hs2 = spinodal_radii(model)
+    lo, _ = _scan_range(model)
+    P = model.uniform_pressure
+    if not (P(lo) < pbar < P(hs1)):
+        raise NoSolutionError(
+            f"pbar={pbar!r} has no thread: the thin uniform branch spans {P(lo):.6g} < pbar < {P(hs1):.6g} at "
+            f"alpha={model.alpha!r}"
+        )
+    return brentq(lambda x: P(x) - pbar, lo, hs1, xtol=1e-16, rtol=8.9e-16)
+
+
+def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS) -> Profile:
+    r"""A solitary bead on an infinite thread (homoclinic orbit, BOAS of the paper's Fig. 2b).
+
+    The thread is the thin stable uniform state with :math:`P(h_{th}) = \bar p` and the tension is
+    the thread's, :math:`\bar T = T_u(h_{th})`; the bead's top is the next root of F.  The admissible
+    range is :math:`\bar p_{\rm COAS} < \bar p < P(h_{s1})`... in fact below the coexistence pressure
+    the bead is finite, and as :math:`\bar p \to \bar p_{\rm COAS}` it grows into a long cylinder.
+    The bead's top is at :math:`z = 0`.
+    """
+    from .coexistence import coexistence
+
+    pbar = float(pbar)
+    if not math.isfinite(pbar):
+        raise ValueError(f"pbar={pbar!r} must be finite")
+    co = coexistence(model)
+    if not pbar < co.pbar:
+        raise NoSolutionError(
+            f"pbar={pbar!r}: a solitary bead needs pbar below the coexistence pressure {co.pbar:.12g} at "
+            f"alpha={model.alpha!r} (at it the bead becomes an infinite cylinder, above it the profile is unbounded)"
+        )
+    hth = _thread_state(model, pbar)
+    Tb = float(model.uniform_tension(hth))
+    k = model.kernels("profile")
+    hs1, hs2 = co.spinodal
+    # top of the bead: root of F beyond the F maximum and before the cylinder-branch minimum
+    from scipy.optimize import brentq
+
+    hc3 = brentq(lambda x: model.uniform_pressure(x) - pbar, hs2, max(co.h2 * 4, 10.0), xtol=1e-15)
+    hm = k.root_F1(hth + 1e-9 * (hc3 - hth), hs2, pbar, model.par)
+    b = k.root_F(hm, hc3, pbar, Tb, model.par)
+    if not math.isfinite(b):
+        raise NoSolutionError(f"pbar={pbar!r}: no bead top found between {hm:.6g} and {hc3:.6g}")
+    model.check_radius(b, "bead radius")
+    data = build_branch(model, pbar, Tb, End("cluster", hth), End("simple", b), n=n, n_gauss=n_gauss)
+    prof = Profile(model=model, kind="bead", data=data)
+    prof._shift(data["z_hi"])
+    return prof
+
+
+def profile(model: SlenderModel, pbar: float, Tbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS,
+            near: float = 0.25) -> Profile:
+    r"""The periodic equilibrium profile with constants :math:`(\bar p, \bar T)` between its turning points.
+
+    The turning points are consecutive roots of F with F > 0 (and D > 0) between them.  A turning
+    point close to a critical point c of F (a uniform state of the same pressure; closer than
+    ``near`` times the distance to the F maximum) is represented as a cluster with
+    :math:`\epsilon = \bar T - T_u(c)`, so long threads and plateaus keep full accuracy in z.
+
+    Raises
+    ------
+    NoSolutionError
+        If no bounded profile exists for the pair (names the pair and what is missing).
+    """
+    pbar, Tbar = float(pbar), float(Tbar)
+    for nm, v in (("pbar", pbar), ("Tbar", Tbar)):
+        if not math.isfinite(v):
+            raise ValueError(f"{nm}={v!r} must be finite")
+    k = model.kernels("profile")
+    par = model.par
+    from .coexistence import _scan_range
+
+    lo, hi = _scan_range(model)
+    grid = np.geomspace(lo, hi, 1201)
+    F1 = np.array([k._F1(x, pbar, par) for x in grid])
+    crit = []
+    for i in np.nonzero(np.sign(F1[:-1]) * np.sign(F1[1:]) < 0)[0]:
+        crit.append(k.root_F1(grid[i], grid[i + 1], pbar, par))
+    pts = [lo, *crit, hi]
+    Fv = [k._F(x, pbar, Tbar, par) for x in pts]
+    roots = []
+    for i in range(len(pts) - 1):
+        if Fv[i] * Fv[i + 1] < 0:
+            roots.append(k.root_F(pts[i], pts[i + 1], pbar, Tbar, par))
+    branches = []
+    for r0, r1 in zip(roots[:-1], roots[1:]):
+        mid = 0.5 * (r0 + r1)
+        Fm = k._F(mid, pbar, Tbar, par)
+        if Fm > 0 and 2 * mid - Fm > 0:
+            branches.append((r0, r1))
+    if not branches:
+        raise NoSolutionError(
+            f"(pbar={pbar!r}, Tbar={Tbar!r}) at alpha={model.alpha!r}: no bounded equilibrium profile "
+            f"(roots of h'^2 found at {['%.6g' % r for r in roots]}; need two with h'^2 > 0 between)"
+        )
+    if len(branches) > 1:
+        # several disjoint oscillations: take the one around the unstable uniform state of pbar
+        branches.sort(key=lambda br: -(br[1] - br[0]))
+    a, b = branches[0]
+    hm = k.root_F1(a + 1e-12 * (b - a), b - 1e-12 * (b - a), pbar, par)
+
+    def end(r, side):
+        cs = [c for c in crit if (c < r if side < 0 else c > r)]
+        if cs:
+            c = max(cs) if side < 0 else min(cs)
+            eps = -k._F(c, pbar, Tbar, par)
+            if eps > 0 and abs(r - c) < near * abs(hm - c) and k._F2(c, pbar, par) > 0:
+                return End("cluster", c, math.log(eps))
+        return End("simple", r)
+
+    for r in (a, b):
+        model.check_radius(r, "turning point")
+    data = build_branch(model, pbar, Tbar, end(a, -1), end(b, +1), n=n, n_gauss=n_gauss)
+    prof = Profile(model=model, kind="periodic", data=data)
+    prof._shift(data["z_lo"])
+    return prof
+
+
+def periodic_from_clusters(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End, *, n: int = N_CHEB,
+                           n_gauss: int = N_GAUSS) -> Profile:
+    """Periodic profile from explicitly given ends (used by the selection solver, where the thread's
+    log eps is known exactly rather than from the difference Tbar - T_u(c))."""
+    data = build_branch(model, pbar, Tbar, lo, hi, n=n, n_gauss=n_gauss)
+    prof = Profile(model=model, kind="periodic", data=data)
+    prof._shift(data["z_lo"])
+    return prof
+
+
+__all__ = ["coexistence_profile", "bead", "profile", "build_branch", "End", "periodic_from_clusters", "AdmissibilityError"]
