@@ -1,0 +1,151 @@
+"""Result of a slender time-stepping run (:func:`capelastic.solvers.timestepping.evolve`)."""
+
+from __future__ import annotations
+
+import json
+
+import attrs
+import numpy as np
+
+__all__ = ["EvolutionResult"]
+
+_KIND = "slender-evolution"
+_DIAG = ("t", "dt", "volume", "free_energy", "kinetic", "dissipation", "vmax", "error")
+
+
+@attrs.define(eq=False)
+class EvolutionResult:
+    """Final state and history of a run of the slender dynamics.
+
+    Attributes
+    ----------
+    z, h : ndarray
+        Cell centres and final radius (units :math:`h_0`).
+    z_faces, v : ndarray
+        Faces and final axial velocity.
+    t : ndarray
+        Times of the recorded steps (0 first); the time series below are on these times.
+    energy : ndarray
+        Total energy, free (surface + elastic) + kinetic, per :math:`\\pi` (units
+        :math:`\\pi\\gamma h_0^2`); never increases.
+    free_energy, kinetic, dissipation, volume, vmax, dt : ndarray
+        Diagnostics per step (volume :math:`\\int h^2 dz`, dissipation rate
+        :math:`3\\mathrm{Oh}\\int h^2 v'^2 dz`).
+    snapshot_t, snapshot_h, snapshot_v : ndarray
+        Stored snapshots.
+    status : str
+        Why the run stopped: "t_end", "steady", "wall_time", "max_steps".
+    params : dict
+        alpha, prestretch, Oh, length, n, boundary, material.
+    stats : dict
+        accepted / rejected steps, Newton iterations, wall time.
+    path : str or None
+        The HDF5 file written.
+    """
+
+    z: np.ndarray
+    h: np.ndarray
+    z_faces: np.ndarray
+    v: np.ndarray
+    t: np.ndarray
+    free_energy: np.ndarray
+    kinetic: np.ndarray
+    dissipation: np.ndarray
+    volume: np.ndarray
+    vmax: np.ndarray
+    dt: np.ndarray
+    snapshot_t: np.ndarray
+    snapshot_h: np.ndarray
+    snapshot_v: np.ndarray
+    status: str | None
+    params: dict
+    stats: dict = attrs.field(factory=dict)
+    path: str | None = None
+
+    @property
+    def energy(self) -> np.ndarray:
+        """Total energy (free + kinetic) per step."""
+        return self.free_energy + self.kinetic
+
+    @property
+    def h_min(self) -> float:
+        return float(self.h.min())
+
+    @property
+    def h_max(self) -> float:
+        return float(self.h.max())
+
+    @classmethod
+    def from_run(cls, model, Oh, disc, y, diag, snaps, status, stats, path):
+        N = disc.N
+        params = {"alpha": model.alpha, "prestretch": model.prestretch, "Oh": float(Oh), "length": disc.length,
+                  "n": N, "boundary": disc.boundary, "material": model.material.to_dict()}
+        return cls(z=disc.zc.copy(), h=np.sqrt(y[:N]), z_faces=disc.zf.copy(), v=y[N:].copy(),
+                   t=diag[:, 0].copy(), free_energy=diag[:, 3].copy(), kinetic=diag[:, 4].copy(),
+                   dissipation=diag[:, 5].copy(), volume=diag[:, 2].copy(), vmax=diag[:, 6].copy(),
+                   dt=diag[:, 1].copy(), snapshot_t=np.array([s[0] for s in snaps]),
+                   snapshot_h=np.array([s[1] for s in snaps]), snapshot_v=np.array([s[2] for s in snaps]),
+                   status=status, params=params, stats=dict(stats), path=None if path is None else str(path))
+
+    def to_dict(self) -> dict:
+        """Summary (JSON-friendly)."""
+        return {"status": self.status, "t": float(self.t[-1]), "h_min": self.h_min, "h_max": self.h_max,
+                "energy": float(self.energy[-1]), "volume": float(self.volume[-1]),
+                "volume_drift": float(self.volume[-1] - self.volume[0]), "vmax": float(self.vmax[-1]),
+                **{k: v for k, v in self.params.items() if k != "material"}, "material": self.params["material"],
+                **self.stats, "path": self.path}
+
+    # ------------------------------------------------------------------ HDF5
+    def to_hdf5(self, path):
+        """Write final state, diagnostics and snapshots (no checkpoint: not restartable)."""
+        import h5py
+
+        from ..materials import material_from_dict
+        from ._hdf5 import write_dataset, write_header
+
+        mat = material_from_dict(dict(self.params["material"]))
+        with h5py.File(path, "w") as f:
+            write_header(f, _KIND, material=mat, params={k: v for k, v in self.params.items() if k != "material"})
+            f.attrs["status"] = str(self.status)
+            f.attrs["stats"] = json.dumps(self.stats)
+            write_dataset(f, "z_cells", self.z, "h0", "cell centres")
+            write_dataset(f, "z_faces", self.z_faces, "h0", "faces")
+            g = f.create_group("snapshots")
+            t = write_dataset(g, "t", self.snapshot_t, "sqrt(rho h0^3/gamma)", "snapshot times")
+            t.make_scale("t")
+            for name, data, unit in (("h", self.snapshot_h, "h0"), ("v", self.snapshot_v, "sqrt(gamma/(rho h0))")):
+                ds = write_dataset(g, name, data, unit)
+                ds.dims[0].attach_scale(t)
+            d = f.create_group("diagnostics")
+            cols = {"t": self.t, "dt": self.dt, "volume": self.volume, "free_energy": self.free_energy,
+                    "kinetic": self.kinetic, "dissipation": self.dissipation, "vmax": self.vmax,
+                    "error": np.zeros_like(self.t)}
+            for name in _DIAG:
+                write_dataset(d, name, cols[name], "see evolve()")
+
+    @classmethod
+    def from_hdf5(cls, path) -> "EvolutionResult":
+        """Read a file written by :func:`evolve` or :meth:`to_hdf5`."""
+        from ..errors import CheckpointError
+        from ._hdf5 import open_result, read_material
+
+        with open_result(path, _KIND) as f:
+            try:
+                mat = read_material(f)
+                params = {k: (f.attrs[k].item() if hasattr(f.attrs[k], "item") else f.attrs[k])
+                          for k in ("alpha", "prestretch", "Oh", "length", "n", "boundary")}
+                params["material"] = mat.to_dict()
+                d = {k: np.array(f["diagnostics"][k]) for k in _DIAG}
+                g = f["snapshots"]
+                st, sh, sv = np.array(g["t"]), np.array(g["h"]), np.array(g["v"])
+                status = f.attrs.get("status")
+                stats = json.loads(f.attrs["stats"]) if "stats" in f.attrs else {}
+                zc, zf = np.array(f["z_cells"]), np.array(f["z_faces"])
+            except KeyError as exc:
+                raise CheckpointError(f"{path}: corrupt evolution file (missing {exc})") from None
+        if sh.shape[0] == 0:
+            raise CheckpointError(f"{path}: evolution file holds no snapshot")
+        return cls(z=zc, h=sh[-1], z_faces=zf, v=sv[-1], t=d["t"], free_energy=d["free_energy"],
+                   kinetic=d["kinetic"], dissipation=d["dissipation"], volume=d["volume"], vmax=d["vmax"],
+                   dt=d["dt"], snapshot_t=st, snapshot_h=sh, snapshot_v=sv,
+                   status=None if status is None else str(status), params=params, stats=stats, path=str(path))
