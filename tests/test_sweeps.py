@@ -293,3 +293,22 @@ def test_progress_bar_only_when_asked_or_on_a_terminal(capsys):
     assert "sweep" in capsys.readouterr().err  # tqdm's bar, on stderr
     sweep(study_sleepy, grid)  # stderr is captured, not a terminal: no bar
     assert "sweep" not in capsys.readouterr().err
+
+
+def study_fails_at_large_h(alpha, h):
+    if h > 1.2:
+        raise ce.NoSolutionError(f"h={h} too large")
+    return closed_uniform(alpha, h)
+
+
+def test_abort_keeps_the_points_done(tmp_path):
+    out = tmp_path / "abort.h5"
+    with pytest.raises(ce.NoSolutionError, match="h=1.5"):
+        sweep(study_fails_at_large_h, GRID, output=out, progress=False)
+    partial = SweepResult.from_hdf5(out)
+    assert partial.done.tolist() == [True, True, False, False, False, False]  # sequential, grid order
+    assert float(partial.results[1]["Tu"]) == pytest.approx(closed_uniform(8.0, 1.0)["Tu"], rel=1e-15)
+    # recording instead: the failing points carry their message, the rest are computed
+    res = sweep(study_fails_at_large_h, GRID, output=out, progress=False, errors="record")
+    assert res.failed.tolist() == [False, False, True, False, False, True]
+    assert res.errors[2] == "NoSolutionError: h=1.5 too large"
