@@ -402,6 +402,8 @@ def sweep(func: Callable[..., dict], grid, n_jobs: int | None = None, backend: s
     qual = getattr(func, "__qualname__", "")
     if backend != "threading" and ("<locals>" in qual or "<lambda>" in qual):
         raise ValueError(f"func={qual!r} must be a top-level function (picklable) for backend {backend!r}")
+    if client is not None and backend != "dask":
+        raise ValueError(f"client= is only used with backend='dask', got backend={backend!r}")
     names, points = make_grid(grid)
     _check_signature(func, names)
     if n_jobs is None:
