@@ -34,6 +34,9 @@ class Profile:
         self.kind = kind
         self.data = data
         self._k = model.kernels("profile")
+        from ..solvers.profiles import _quad_data
+
+        self._qd = _quad_data(model, data["n_gauss"])
 
     # ------------------------------------------------------------------ basic numbers
     @property
@@ -116,7 +119,7 @@ class Profile:
         zz = np.clip(np.asarray(zz, dtype=float), d["z_lo"], d["z_hi"])
         return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"],
                                     d["ch"], d["cZ"], d["cz"], d["n"], d["ext_lo"], d["ext_hi"], self.pbar,
-                                    self.model.par)
+                                    self.model.par, self._qd)
 
     def _fold(self, z):
         """Map z onto the rising branch: (z on branch, sign of h')."""
@@ -152,10 +155,10 @@ class Profile:
 
     def _z_of_rising(self, hq):
         d = self.data
-        gx, gw = np.polynomial.legendre.leggauss(d["n_gauss"])
+        qd = self._qd
         return self._k.z_of_h(np.ascontiguousarray(np.asarray(hq, dtype=float).ravel()), d["kinds"], d["prm"],
                               d["tt"], d["hend"], d["z0"], d["cZ"], d["n"], d["ext_lo"], d["ext_hi"], self.pbar,
-                              self.model.par, gx, gw)
+                              self.model.par, qd)
 
     def z_of(self, h, branch: str = "rising"):
         """Position z(h) on a monotone branch: ``"rising"`` (h' > 0) or ``"falling"`` (mirror image).

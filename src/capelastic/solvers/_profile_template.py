@@ -34,36 +34,70 @@ def _F2(x, pb, par):
 
 
 @nb.njit(cache=True)
-def _M(c, x, pb, par, gx, gw):
-    # M(h) = int_0^1 (1 - t) F''(c + t x) dt and dM/dh = int_0^1 (1 - t) t F'''(c + t x) dt, x = h - c
-    m = 0.0
-    dm = 0.0
-    for i in range(gx.shape[0]):
-        t = 0.5 * (gx[i] + 1.0)
-        w = 0.5 * gw[i]
-        hh = c + t * x
-        m += w * (1.0 - t) * _F2(hh, pb, par)
-        dm += w * (1.0 - t) * t * E3(hh, par)
-    return m, dm
+def _seg(c, x, pb, par, qd, mode):
+    # int_0^1 g(t) dt with g = (1-t) F2(c + t x) (mode 0), (1-t) t F3(c + t x) (mode 1) or
+    # F1(c + t x) (mode 2) (Fk the k-th derivative of F), by Gauss-Legendre on panels graded
+    # geometrically towards an end that lies near a singularity of the elastic energy (qd[1], qd[2]:
+    # h = 0, locking radii), where a single rule would converge slowly (thin threads, Gent threads
+    # close to locking).
+    K = int(qd[0])
+    if x == 0.0:
+        if mode == 0:
+            return 0.5 * _F2(c, pb, par)
+        if mode == 1:
+            return E3(c, par) / 6.0
+        return _F1(c, pb, par)
+    ax = abs(x)
+    # distances (in units of t) of the singular radii from the ends t = 0 (h = c) and t = 1 (h = c + x)
+    if x > 0.0:
+        d0 = (c - qd[1]) / ax
+        d1 = (qd[2] - (c + x)) / ax
+    else:
+        d0 = (qd[2] - c) / ax
+        d1 = ((c + x) - qd[1]) / ax
+    # Each half of [0, 1] is mapped by t = d (exp(s log(1 + 1/(2d))) - 1) (d: distance of the
+    # singularity from that end), which moves the near-singularity to s = -inf: Gauss-Legendre in s
+    # then converges geometrically for any d, and the rule depends smoothly on x (no switching, so
+    # the profile's series stay smooth to rounding).
+    tot = 0.0
+    for half in range(2):
+        d = d0 if half == 0 else d1
+        lam = math.log1p(0.5 / d) if math.isfinite(d) else 0.0
+        for i in range(K):
+            sn = 0.5 * (qd[3 + i] + 1.0)
+            if lam > 1e-12:
+                u = d * math.expm1(sn * lam)
+                du = lam * (u + d)
+            else:
+                u = 0.5 * sn
+                du = 0.5
+            t = u if half == 0 else 1.0 - u
+            wt = 0.5 * qd[3 + K + i] * du
+            hh = c + t * x
+            if mode == 0:
+                tot += wt * (1.0 - t) * _F2(hh, pb, par)
+            elif mode == 1:
+                tot += wt * (1.0 - t) * t * E3(hh, par)
+            else:
+                tot += wt * _F1(hh, pb, par)
+    return tot
 
 
 @nb.njit(cache=True)
-def _Monly(c, x, pb, par, gx, gw):
-    m = 0.0
-    for i in range(gx.shape[0]):
-        t = 0.5 * (gx[i] + 1.0)
-        m += 0.5 * gw[i] * (1.0 - t) * _F2(c + t * x, pb, par)
-    return m
+def _M(c, x, pb, par, qd):
+    # M(h) = int_0^1 (1 - t) F2(c + t x) dt and dM/dh = int_0^1 (1 - t) t F3(c + t x) dt, x = h - c
+    return _seg(c, x, pb, par, qd, 0), _seg(c, x, pb, par, qd, 1)
 
 
 @nb.njit(cache=True)
-def _Fr(r, x, pb, par, gx, gw):
-    # F(h) / (h - r) = int_0^1 F'(r + t x) dt for a root r of F, x = h - r
-    s = 0.0
-    for i in range(gx.shape[0]):
-        t = 0.5 * (gx[i] + 1.0)
-        s += 0.5 * gw[i] * _F1(r + t * x, pb, par)
-    return s
+def _Monly(c, x, pb, par, qd):
+    return _seg(c, x, pb, par, qd, 0)
+
+
+@nb.njit(cache=True)
+def _Fr(r, x, pb, par, qd):
+    # F(h) / (h - r) = int_0^1 F1(r + t x) dt for a root r of F, x = h - r
+    return _seg(r, x, pb, par, qd, 2)
 
 
 @nb.njit(cache=True)
@@ -192,11 +226,11 @@ def _v_to_y(v, ell):
 
 
 @nb.njit(cache=True)
-def _cluster_h(c, sig, y, xg, pb, par, gx, gw):
+def _cluster_h(c, sig, y, xg, pb, par, qd):
     # Solve y = x sqrt(M(c + sig x)) for x >= 0 by Newton (x from the initial guess xg).
     x = xg
     for it in range(60):
-        m, dm = _M(c, sig * x, pb, par, gx, gw)
+        m, dm = _M(c, sig * x, pb, par, qd)
         sm = math.sqrt(m)
         r = x * sm - y
         d = sm + x * sig * dm / (2.0 * sm)
@@ -210,7 +244,7 @@ def _cluster_h(c, sig, y, xg, pb, par, gx, gw):
 
 
 @nb.njit(cache=True)
-def _node_values(kind, prm, t, pb, T, par, gx, gw, xg):
+def _node_values(kind, prm, t, pb, T, par, qd, xg):
     # h, dh/dt, dz/dt at variable value t for a panel of the given kind and parameters.
     if kind == 0:
         h = t
@@ -221,7 +255,7 @@ def _node_values(kind, prm, t, pb, T, par, gx, gw, xg):
         r = prm[0]
         sig = prm[1]
         h = r + sig * t * t
-        fr = sig * _Fr(r, h - r, pb, par, gx, gw)
+        fr = sig * _Fr(r, h - r, pb, par, qd)
         F = t * t * fr
         D = 2.0 * h - F
         return h, 2.0 * sig * t, 2.0 * sig * D / math.sqrt(fr * (2.0 * h + D)), 0.0
@@ -231,7 +265,7 @@ def _node_values(kind, prm, t, pb, T, par, gx, gw, xg):
         sig = prm[1]
         x = math.exp(t)
         h = c + sig * x
-        m = _Monly(c, sig * x, pb, par, gx, gw)
+        m = _Monly(c, sig * x, pb, par, qd)
         D = 2.0 * h - x * x * m
         return h, sig * x, sig * D / math.sqrt(m * (2.0 * h + D)), x
     # kind 2
@@ -239,8 +273,8 @@ def _node_values(kind, prm, t, pb, T, par, gx, gw, xg):
     sig = prm[1]
     ell = prm[2]
     y = _v_to_y(t, ell)
-    h, x = _cluster_h(c, sig, y, xg, pb, par, gx, gw)
-    m, dm = _M(c, sig * x, pb, par, gx, gw)
+    h, x = _cluster_h(c, sig, y, xg, pb, par, qd)
+    m, dm = _M(c, sig * x, pb, par, qd)
     sm = math.sqrt(m)
     yh = sig * sm + x * dm / (2.0 * sm)  # dy/dh
     F = y * y - (0.0 if ell == -math.inf else math.exp(ell))
@@ -251,7 +285,7 @@ def _node_values(kind, prm, t, pb, T, par, gx, gw, xg):
 
 
 @nb.njit(cache=True)
-def build_panel(kind, prm, t0, t1, n, pb, T, par, gx, gw, row):
+def build_panel(kind, prm, t0, t1, n, pb, T, par, qd, row):
     # Fill one panel row: [kind, prm0..2, t0, t1, z0(0), V0(0), ...] and its series.
     hv = np.empty(n)
     zt = np.empty(n)
@@ -266,7 +300,7 @@ def build_panel(kind, prm, t0, t1, n, pb, T, par, gx, gw, row):
             yj = _v_to_y(tj, prm[2])
             xg = xg * (yj / yg)
             yg = yj
-        h, dh, dz, x = _node_values(kind, prm, tj, pb, T, par, gx, gw, xg)
+        h, dh, dz, x = _node_values(kind, prm, tj, pb, T, par, qd, xg)
         if kind == 2:
             xg = x
             hv[j] = x / yg  # q = x / y = 1/sqrt(M): smooth and slowly varying, unlike h(v) ~ e^v
@@ -314,10 +348,10 @@ def panel_edges_cluster(v0, va, vspan):
 
 
 @nb.njit(cache=True)
-def cluster_v(c, sig, ell, h, pb, par, gx, gw):
+def cluster_v(c, sig, ell, h, pb, par, qd):
     # v(h) for a cluster end (inverse of the panel map)
     x = sig * (h - c)
-    m, dm = _M(c, sig * x, pb, par, gx, gw)
+    m, dm = _M(c, sig * x, pb, par, qd)
     y = x * math.sqrt(m)
     eps = 0.0 if ell == -math.inf else math.exp(ell)
     F = max(y * y - eps, 0.0)
@@ -371,7 +405,7 @@ def solve_t(cZ, n, t0, t1, z0, z, cz):
 
 
 @nb.njit(cache=True)
-def eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z):
+def eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z, pb, par, qd):
     # h(z) on the panels (z inside the covered range), with h', h'' from the series.
     npan = kinds.shape[0]
     for p in range(npan):
@@ -395,14 +429,26 @@ def eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z):
                 ht = prm[p, 1] * x
                 htt = ht
             else:
-                # h = c + sig y(v) q(v), y = (e^v + eps e^-v)/2 exactly, q from the series
-                q, qt, qtt = h, ht, htt
-                y = _v_to_y(t, prm[p, 2])
-                yv = y - (0.0 if prm[p, 2] == -math.inf else math.exp(prm[p, 2] - t))
+                # cluster panel: the series q(v) = x/y only seeds Newton; h(v) is then exact, and
+                # h', h'' follow from the exact map (F = Y^2, Y = (e^v - eps e^-v)/2), because the
+                # second derivative of an interpolant would amplify rounding by O(n^4) at panel ends
+                c = prm[p, 0]
                 sig = prm[p, 1]
-                h = prm[p, 0] + sig * y * q
-                ht = sig * (yv * q + y * qt)
-                htt = sig * (y * q + 2.0 * yv * qt + y * qtt)
+                ell = prm[p, 2]
+                y = _v_to_y(t, ell)
+                Y = y - (0.0 if ell == -math.inf else math.exp(ell - t))
+                hh, x = _cluster_h(c, sig, y, y * h, pb, par, qd)
+                m, dm = _M(c, sig * x, pb, par, qd)
+                sm = math.sqrt(m)
+                yh = sig * sm + x * dm / (2.0 * sm)
+                hv = Y / yh
+                D = 2.0 * hh - Y * Y
+                S = 4.0 * hh - Y * Y
+                zv = D / (yh * math.sqrt(S))
+                hz = Y * math.sqrt(S) / D
+                dhz = (y * math.sqrt(S) + Y * (4.0 * hv - 2.0 * Y * y) / (2.0 * math.sqrt(S))) / D \
+                    - Y * math.sqrt(S) * (2.0 * hv - 2.0 * Y * y) / (D * D)
+                return hh, hz, dhz / zv, p
             hz = ht / zt
             hzz = (htt - hz * ztt) / (zt * zt)
             return h, hz, hzz, p
@@ -410,7 +456,7 @@ def eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z):
 
 
 @nb.njit(cache=True)
-def eval_profile(zq, kinds, prm, tt, z0, ch, cZ, cz, n, ext_lo, ext_hi, pb, par):
+def eval_profile(zq, kinds, prm, tt, z0, ch, cZ, cz, n, ext_lo, ext_hi, pb, par, qd):
     # h, h', h'' at the points zq of the rising branch: panels, plus the flat cluster extensions
     # (z below ext_lo[5] or above ext_hi[5]) where dz/dv is constant to rounding.
     # ext = [active, c, sig, ell, v_edge, z_edge, slope, Mc]
@@ -447,7 +493,7 @@ def eval_profile(zq, kinds, prm, tt, z0, ch, cZ, cz, n, ext_lo, ext_hi, pb, par)
             HZ[i] = sig * sF / sM / ext[6]
             HZZ[i] = sig * y / sM / (ext[6] * ext[6])
         else:
-            h, hz, hzz, p = eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z)
+            h, hz, hzz, p = eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z, pb, par, qd)
             H[i] = h
             HZ[i] = hz
             HZZ[i] = hzz
@@ -455,7 +501,7 @@ def eval_profile(zq, kinds, prm, tt, z0, ch, cZ, cz, n, ext_lo, ext_hi, pb, par)
 
 
 @nb.njit(cache=True)
-def z_of_h(hq, kinds, prm, tt, hend, z0, cZ, n, ext_lo, ext_hi, pb, par, gx, gw):
+def z_of_h(hq, kinds, prm, tt, hend, z0, cZ, n, ext_lo, ext_hi, pb, par, qd):
     # z(h) on the rising branch; hend[p] = (h at t0, h at t1).  nan outside the branch.
     m = hq.shape[0]
     out = np.empty(m)
@@ -476,7 +522,7 @@ def z_of_h(hq, kinds, prm, tt, hend, z0, cZ, n, ext_lo, ext_hi, pb, par, gx, gw)
                 elif k == 3:
                     t = math.log(max(prm[p, 1] * (h - prm[p, 0]), 1e-300))
                 else:
-                    t = cluster_v(prm[p, 0], prm[p, 1], prm[p, 2], h, pb, par, gx, gw)
+                    t = cluster_v(prm[p, 0], prm[p, 1], prm[p, 2], h, pb, par, qd)
                 t = min(max(t, tt[p, 0]), tt[p, 1])
                 out[i] = z0[p] + eval_series(cZ[p], n + 1, tt[p, 0], tt[p, 1], t)
                 found = True

@@ -53,6 +53,18 @@ def _gauss(k: int):
     return _GL[k]
 
 
+def _quad_data(model: SlenderModel, k: int) -> np.ndarray:
+    """[K, s_lo, s_hi, nodes, weights]: a Gauss-Legendre rule plus the singular radii of the elastic
+    energy (h = 0 and the material's locking radii), towards which the Taylor-remainder integrals
+    grade their panels."""
+    gx, gw = _gauss(k)
+    if model.material.domain_expr() is not None:
+        lo, hi = model.admissible_range()
+    else:
+        lo, hi = 0.0, math.inf
+    return np.ascontiguousarray(np.concatenate([[k, max(lo, 0.0), hi], gx, gw]))
+
+
 class End:
     """End of a monotone branch: a simple root ``r`` or a cluster at critical point ``c`` with
     ``ell = log(eps)`` (``-inf`` for a double root)."""
@@ -74,7 +86,7 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
     """
     k = model.kernels("profile")
     par = model.par
-    gx, gw = _gauss(n_gauss)
+    qd = _quad_data(model, n_gauss)
     a, b = lo.anchor, hi.anchor
     span = b - a
     hm = k.root_F1(a + 1e-9 * span, b - 1e-9 * span, pbar, par)
@@ -95,7 +107,7 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
             edges = k.panel_edges_cluster(-math.inf, xi, vspan)
             out = [(3, [c, sig, ell, 0.0], e0, e1) for e0, e1 in zip(edges[:-1], edges[1:])]
             return out, np.array([2.0, c, sig, ell, edges[0], 0.0, slope, Mc])
-        v_edge = k.cluster_v(c, sig, ell, h_edge, pbar, par, gx, gw)
+        v_edge = k.cluster_v(c, sig, ell, h_edge, pbar, par, qd)
         v0 = 0.5 * ell if ell > -math.inf else -math.inf
         if not v_edge > v0:
             raise NoSolutionError(f"thread turning point beyond the panel edge (c={c!r}, log eps={ell!r})")
@@ -144,7 +156,7 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
     Vrun = 0.0
     for p, (kd, pr, t0, t1, d) in enumerate(specs):
         pr = np.asarray(pr, dtype=np.float64)
-        c_h, c_z, c_Z, c_V, ok, e = k.build_panel(kd, pr, t0, t1, n, pbar, Tbar, par, gx, gw, 0)
+        c_h, c_z, c_Z, c_V, ok, e = k.build_panel(kd, pr, t0, t1, n, pbar, Tbar, par, qd, 0)
         if not ok:
             raise NoSolutionError(
                 f"(pbar={pbar!r}, Tbar={Tbar!r}): the profile leaves the physical range on [{t0:.6g}, {t1:.6g}] "
@@ -228,33 +240,38 @@ def _thread_state(model: SlenderModel, pbar: float) -> float:
 
 
 def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS) -> Profile:
-    r"""A solitary bead on an infinite thread (homoclinic orbit, BOAS of the paper's Fig. 2b).
+    r"""A solitary bead on an infinite thread (homoclinic orbit; BOAS of the paper's Fig. 2b).
 
     The thread is the thin stable uniform state with :math:`P(h_{th}) = \bar p` and the tension is
-    the thread's, :math:`\bar T = T_u(h_{th})`; the bead's top is the next root of F.  The admissible
-    range is :math:`\bar p_{\rm COAS} < \bar p < P(h_{s1})`... in fact below the coexistence pressure
-    the bead is finite, and as :math:`\bar p \to \bar p_{\rm COAS}` it grows into a long cylinder.
-    The bead's top is at :math:`z = 0`.
+    the thread's, :math:`\bar T = T_u(h_{th})`; the bead's top is the next root of F.  Beads exist
+    for :math:`\bar p_{COAS} < \bar p < P(h_{s1})`: as :math:`\bar p \to \bar p_{COAS}` the bead
+    grows into a long cylinder of radius :math:`h_2` (the saturation at :math:`\bar R\sim\alpha^{1/3}`),
+    and for large :math:`\alpha` and moderate :math:`\bar p` it is a sphere of radius
+    :math:`\approx 2/\bar p` on the thread :math:`(2\alpha)^{-1/3}` (``h_th``).  The bead's top is
+    at :math:`z = 0`.
     """
+    from scipy.optimize import brentq
+
     from .coexistence import coexistence
 
     pbar = float(pbar)
     if not math.isfinite(pbar):
         raise ValueError(f"pbar={pbar!r} must be finite")
     co = coexistence(model)
-    if not pbar < co.pbar:
+    hs1, hs2 = co.spinodal
+    p_hi = float(model.uniform_pressure(hs1))
+    if not co.pbar < pbar < p_hi:
         raise NoSolutionError(
-            f"pbar={pbar!r}: a solitary bead needs pbar below the coexistence pressure {co.pbar:.12g} at "
-            f"alpha={model.alpha!r} (at it the bead becomes an infinite cylinder, above it the profile is unbounded)"
+            f"pbar={pbar!r}: a solitary bead exists for {co.pbar:.12g} < pbar < {p_hi:.12g} at alpha={model.alpha!r} "
+            "(at the coexistence pressure it becomes an infinite cylinder; beyond P(h_s1) there is no thread)"
         )
     hth = _thread_state(model, pbar)
     Tb = float(model.uniform_tension(hth))
     k = model.kernels("profile")
-    hs1, hs2 = co.spinodal
-    # top of the bead: root of F beyond the F maximum and before the cylinder-branch minimum
-    from scipy.optimize import brentq
+    # the cylinder-branch uniform state with the same pressure: F has a local minimum < 0 there
+    from .coexistence import _scan_range
 
-    hc3 = brentq(lambda x: model.uniform_pressure(x) - pbar, hs2, max(co.h2 * 4, 10.0), xtol=1e-15)
+    hc3 = brentq(lambda x: model.uniform_pressure(x) - pbar, hs2, _scan_range(model)[1], xtol=1e-15)
     hm = k.root_F1(hth + 1e-9 * (hc3 - hth), hs2, pbar, model.par)
     b = k.root_F(hm, hc3, pbar, Tb, model.par)
     if not math.isfinite(b):
