@@ -549,8 +549,9 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     finally:
         if bar is not None:
             bar.close()
-    snaps.append((float(tinfo[0]), np.sqrt(yn[: disc.N]).copy(), yn[disc.N:].copy()))
-    snaps_buf.append(snaps[-1])
+    if not snaps or snaps[-1][0] != float(tinfo[0]):
+        snaps.append((float(tinfo[0]), np.sqrt(yn[: disc.N]).copy(), yn[disc.N:].copy()))
+        snaps_buf.append(snaps[-1])
     new_diag = np.concatenate(rows, axis=0) if rows else np.zeros((0, len(_DIAG_NAMES)))
     if f is not None:
         _append(f, pending, snaps_buf)
