@@ -203,6 +203,29 @@ def test_material_from_dict_round_trip(m):
     assert type(back) is type(m) and back == m and back.parameters == m.parameters
 
 
+@attrs.define(frozen=True)
+class UserGentVariant(ce.Gent):
+    """A user law derived from a built-in one (inherits Gent's ``name = "gent"``)."""
+
+    def strain_energy(self, I1, I2, Jm):
+        return super().strain_energy(I1, I2, Jm) + (I2 - 3) * 0  # same W, distinct class
+
+
+@pytest.mark.xfail(strict=True, reason="Material.to_dict (materials/_base.py:151) uses the inherited ClassVar "
+                   "'name', so a subclass of Gent is written as type 'gent' and read back as Gent")
+def test_subclass_of_a_builtin_law_round_trips_to_itself():
+    m = UserGentVariant(5.0)
+    assert type(material_from_dict(m.to_dict())) is UserGentVariant
+
+
+@pytest.mark.xfail(strict=True, reason="material_from_dict (materials/_base.py:182-189) lets TypeError (unknown "
+                   "key) and KeyError (missing 'type') escape instead of MaterialError naming the key")
+@pytest.mark.parametrize("d", [{"type": "gent", "Jm": 10.0, "foo": 1.0}, {"Jm": 10.0}])
+def test_material_from_dict_bad_keys(d):
+    with pytest.raises(ce.MaterialError, match="foo|type"):
+        material_from_dict(d)
+
+
 def test_material_from_dict_unknown_type():
     with pytest.raises(ce.MaterialError, match="unknown material type 'rubber'"):
         material_from_dict({"type": "rubber"})
