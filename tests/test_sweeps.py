@@ -312,3 +312,19 @@ def test_abort_keeps_the_points_done(tmp_path):
     res = sweep(study_fails_at_large_h, GRID, output=out, progress=False, errors="record")
     assert res.failed.tolist() == [False, False, True, False, False, True]
     assert res.errors[2] == "NoSolutionError: h=1.5 too large"
+
+
+def test_study_fastest_mode_reproduces_eq_star():
+    from capelastic.sweeps import study_fastest_mode
+
+    res = sweep(study_fastest_mode, {"alpha": [5.0, 10.0, 100.0], "Oh": [0.1, 1.0]}, errors="record", progress=False)
+    assert res.failed.tolist() == [True, True, False, False, False, False]  # alpha < 6: stable thread
+    assert "alpha_s" in res.errors[0]
+    for p, r in zip(res.points[2:], res.results[2:]):
+        a, Oh = p["alpha"], p["Oh"]
+        qs = math.sqrt(1 - 6 / a) / math.sqrt(2 + 3 * math.sqrt(2) * Oh)  # eq:star
+        q2 = qs**2
+        om = (-3 * Oh * q2 + math.sqrt(9 * Oh**2 * q2**2 + 2 * (q2 * (1 - 6 / a) - q2**2))) / 2  # eq:dispersion
+        assert float(r["q"]) == pytest.approx(qs, rel=1e-13)
+        assert float(r["omega"]) == pytest.approx(om, rel=1e-12)
+        assert float(r["q_m"]) == pytest.approx(math.sqrt(1 - 6 / a), rel=1e-13)

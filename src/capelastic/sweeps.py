@@ -40,7 +40,8 @@ import numpy as np
 from .errors import CheckpointError
 from .results._hdf5 import open_result, write_dataset, write_header
 
-__all__ = ["SweepResult", "sweep", "make_grid", "study_coexistence", "study_critical_point", "STUDIES"]
+__all__ = ["SweepResult", "sweep", "make_grid", "study_coexistence", "study_critical_point", "study_fastest_mode",
+           "STUDIES"]
 
 #: Result kind written into the HDF5 header.
 KIND = "sweep"
@@ -535,8 +536,23 @@ def study_critical_point(material: str = "neo-hookean", Jm=None, ratio=None) -> 
     return {"alpha_c": float(cp.alpha_c), "h_c": float(cp.h_c), "pbar": float(cp.pbar), "Tbar": float(cp.Tbar)}
 
 
+def study_fastest_mode(alpha, Oh, material: str = "neo-hookean", Jm=None, ratio=None, prestretch=1.0) -> dict:
+    r"""Fastest-growing mode of the uniform (pre-stretched) thread (``eq:star`` generalised).
+
+    Returns ``q`` (:math:`q^*`), ``omega`` (:math:`\omega^*`), ``q_m`` (cut-off) and
+    ``wavelength`` (:math:`2\pi/q^*`) of ``SlenderModel(material, alpha, prestretch).fastest_mode(Oh)``;
+    for neo-Hookean without stretch :math:`q^* = (1 - 6/\alpha)^{1/2}/(2 + 3\sqrt2\,\mathrm{Oh})^{1/2}`.
+    A stable thread (:math:`\alpha \le \alpha_s(h_b)`) raises NoSolutionError.
+    """
+    from .models import SlenderModel
+
+    fm = SlenderModel(_material(material, Jm, ratio), alpha, prestretch=prestretch).fastest_mode(Oh)
+    return {"q": float(fm.q), "omega": float(fm.omega), "q_m": float(fm.q_m), "wavelength": float(fm.wavelength)}
+
+
 #: Studies available to ``capelastic sweep <study>``.
 STUDIES: dict[str, Callable[..., dict]] = {
     "coexistence": study_coexistence,
     "critical-point": study_critical_point,
+    "fastest-mode": study_fastest_mode,
 }
