@@ -188,6 +188,11 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
     # z at the two ends of the branch (turning points; +-inf at double roots)
     z_lo = _end_z(lo, ext_lo, 0.0)
     z_hi = _end_z(hi, ext_hi, zrun)
+    # volume of the flat extensions (h = c there to O(e^-40)); infinite at double roots
+    if ext_lo[0] > 0.5:
+        Vrun += ext_lo[1] ** 2 * (ext_lo[5] - z_lo)
+    if ext_hi[0] > 0.5:
+        Vrun += ext_hi[1] ** 2 * (z_hi - ext_hi[5])
     return dict(kinds=kinds, prm=prm, tt=tt, z0=z0, V0=V0, hend=hend, ch=ch, cz=cz, cZ=cZ, cV=cV,
                 ext_lo=ext_lo, ext_hi=ext_hi, z_lo=z_lo, z_hi=z_hi, V_total=Vrun, h_m=hm, n=n,
                 n_gauss=n_gauss, error_estimate=err, pbar=float(pbar), Tbar=float(Tbar),
