@@ -79,18 +79,17 @@ def test_generated_modules_import_only_math_numpy_numba(fresh_cache):
         assert roots <= {"math", "numpy", "numba"}, (f.name, roots)
 
 
-def test_cache_info_and_clear_cli(fresh_cache, tmp_path):
-    cache = tmp_path / "cli-cache"
-    _run(["-c", PROBE], cache)
+def test_cache_info_and_clear_cli(fresh_cache, monkeypatch):
+    cache = Path(fresh_cache[0])  # leaves it populated again at the end (other tests read it)
     info = json.loads(_run(["-m", "capelastic", "cache", "info", "--json"], cache).stdout)
     assert info["cache_dir"] == str(cache)
     assert info["modules"] == 1 and info["kinds"] == {"slender_uniform": 1} and info["bytes"] > 0
     assert list(cache.glob("_ce_*.py")) and list((cache / "__pycache__").glob("_ce_*"))
     cleared = json.loads(_run(["-m", "capelastic", "cache", "clear", "--json"], cache).stdout)
-    assert cleared["removed"] >= 2
+    assert cleared["removed"] >= 2 and cleared["cache_dir"] == str(cache)
     assert not list(cache.glob("_ce_*.py")) and not list((cache / "__pycache__").glob("_ce_*"))
-    info = json.loads(_run(["-m", "capelastic", "cache", "info", "--json"], cache).stdout)
-    assert info["modules"] == 0
+    monkeypatch.setenv("CAPELASTIC_CACHE_DIR", str(cache))
+    assert codegen.cache_info()["modules"] == 0
     # after clearing, the next process compiles again
     ev = json.loads(_run(["-c", PROBE], cache).stdout)["events"]
     assert ev[0]["action"] == "compiled"

@@ -271,7 +271,7 @@ def _cli(*args, env=None):
 def test_cli_sweep_json_and_resume(tmp_path):
     out = tmp_path / "s.h5"
     args = ["sweep", "coexistence", "--alpha", "5", "10", "--material", "gent", "--Jm", "10", "20",
-            "-j", "2", "-o", str(out), "--json"]
+            "-o", str(out), "--json"]
     p = _cli(*args)
     assert p.returncode == 0, p.stderr
     obj = json.loads(p.stdout)
