@@ -211,15 +211,11 @@ class UserGentVariant(ce.Gent):
         return super().strain_energy(I1, I2, Jm) + (I2 - 3) * 0  # same W, distinct class
 
 
-@pytest.mark.xfail(strict=True, reason="Material.to_dict (materials/_base.py:151) uses the inherited ClassVar "
-                   "'name', so a subclass of Gent is written as type 'gent' and read back as Gent")
 def test_subclass_of_a_builtin_law_round_trips_to_itself():
     m = UserGentVariant(5.0)
     assert type(material_from_dict(m.to_dict())) is UserGentVariant
 
 
-@pytest.mark.xfail(strict=True, reason="material_from_dict (materials/_base.py:182-189) lets TypeError (unknown "
-                   "key) and KeyError (missing 'type') escape instead of MaterialError naming the key")
 @pytest.mark.parametrize("d", [{"type": "gent", "Jm": 10.0, "foo": 1.0}, {"Jm": 10.0}])
 def test_material_from_dict_bad_keys(d):
     with pytest.raises(ce.MaterialError, match="foo|type"):
@@ -416,9 +412,6 @@ def test_bad_alpha(alpha):
         ce.SlenderModel(ce.NeoHookean(), alpha)
 
 
-@pytest.mark.xfail(strict=True, reason="SlenderModel.uniform_pressure/uniform_tension/spinodal do not check the "
-                   "material's domain: beyond Gent locking they return NaN (P, T_u) or a finite meaningless "
-                   "alpha_s instead of raising AdmissibilityError")
 @pytest.mark.parametrize("what", ["uniform_pressure", "uniform_tension", "spinodal"])
 def test_uniform_numbers_beyond_locking_raise(what):
     model = ce.SlenderModel(ce.Gent(10.0), 10.0)

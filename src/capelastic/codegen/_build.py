@@ -226,7 +226,7 @@ def cache_info() -> dict:
     size = sum(p.stat().st_size for p in cdir.rglob("*") if p.is_file()) if cdir.exists() else 0
     kinds: dict[str, int] = {}
     for p in files:
-        k = p.stem[4:].rsplit("_", 1)[0]
+        k = p.stem[4:].rsplit("_", 1)[0].replace("_", "-")
         kinds[k] = kinds.get(k, 0) + 1
     return {"cache_dir": str(cdir), "modules": len(files), "bytes": size, "kinds": kinds}
 

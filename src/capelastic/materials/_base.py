@@ -148,7 +148,8 @@ class Material:
         self.validate()
 
     def to_dict(self) -> dict:
-        return {"type": type(self).name or type(self).__name__, **self.parameters}
+        # the class's own name only: a user subclass of Gent must not be written as "gent"
+        return {"type": type(self).__dict__.get("name") or type(self).__name__, **self.parameters}
 
 
 _EXPR_CACHE: dict = {}
@@ -179,6 +180,8 @@ def _domain_expr(material: Material):
 def material_from_dict(d: dict) -> Material:
     """Rebuild a material from :meth:`Material.to_dict` output (registry lookup, no eval)."""
     d = dict(d)
+    if "type" not in d:
+        raise MaterialError(f"material record {d!r} has no 'type' key")
     name = d.pop("type")
     try:
         cls = _REGISTRY[name]
@@ -186,4 +189,8 @@ def material_from_dict(d: dict) -> Material:
         raise MaterialError(
             f"unknown material type {name!r}; known: {sorted(_REGISTRY)} (define or import the class first)"
         ) from None
+    names = [f.name for f in attrs.fields(cls)]
+    unknown = sorted(set(d) - set(names))
+    if unknown:
+        raise MaterialError(f"material type {name!r} has parameters {names}, not {unknown}")
     return cls(**{k: float(v) for k, v in d.items()})

@@ -261,6 +261,9 @@ class SlenderModel:
     def _vec(self, name, x):
         k = getattr(self.kernels("uniform"), name)
         x = np.asarray(x, dtype=float)
+        if self.material.domain_expr() is not None:
+            for v in x.ravel():  # beyond locking the formulas are NaN or meaningless: refuse
+                self.check_radius(float(v))
         out = np.array([k(float(v), self.par) for v in x.ravel()]).reshape(x.shape)
         return out if out.ndim else float(out)
 
