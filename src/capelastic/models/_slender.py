@@ -36,7 +36,7 @@ alpha_s_ = sp.Symbol("alpha", positive=True)
 pbar_, T_ = sp.symbols("pbar T", real=True)
 
 #: Bounds of the radius range explored by scans (outside: no thread of interest).
-H_MIN, H_MAX = 1e-4, 1e4
+H_MIN, H_MAX = 1e-6, 1e6
 
 
 def check_alpha(alpha, *, allow_inf: bool = False) -> float:

@@ -9,9 +9,9 @@ Along uniform states :math:`\mathrm dT_u = -h^2\,\mathrm dP` and
 :math:`P'(h) = -h^{-2}(1 - \alpha_s(h)/\alpha)`, so P rises on the stable branches
 (:math:`\alpha < \alpha_s`) and falls on the spinodal interval :math:`(h_{s1}, h_{s2})`.  The solver
 therefore never works on the ill-conditioned 2x2 system near its trivial root :math:`h_1 = h_2`:
-for a thread radius :math:`h_1 < h_{s1}` it finds the unique :math:`h_2(h_1) > h_{s2}` with equal
-pressure (a bracketed monotone root), then the root of
-:math:`G(h_1) = T_u(h_2(h_1)) - T_u(h_1)`, which the equal-area (Maxwell) construction brackets.
+for a cylinder radius :math:`h_2 > h_{s2}` it finds the unique thread :math:`h_1(h_2) < h_{s1}` with
+equal pressure (a bracketed monotone root), then the root of
+:math:`G(h_2) = T_u(h_2) - T_u(h_1(h_2))`, which the equal-area (Maxwell) construction brackets.
 Both are bracketed roots (Brent) to full double precision.
 
 The critical point is the minimum of the spinodal function, :math:`\alpha_c = \min_h \alpha_s(h)`
@@ -108,28 +108,29 @@ def coexistence(model: SlenderModel) -> CoexistenceResult:
     lo, hi = _scan_range(model)
     P = lambda x: k.P(x, par)  # noqa: E731
     Tu = lambda x: k.Tu(x, par)  # noqa: E731
-    Ps1, Ps2 = P(hs1), P(hs2)
+    Ps1 = P(hs1)
+
+    # The outer unknown is the cylinder radius h2: the thread's pressure is steep (P'(h1) ~ 1/h1^2)
+    # and the cylinder's flat, so h1(h2) is well conditioned while h2(h1) amplifies rounding by
+    # (h2/h1)^2 (3e5 at alpha = 1e4).
+    def h1_of(h2):
+        p2 = P(h2)
+        if P(hs1) <= p2:  # end of the bracket: the spinodal point itself
+            return hs1
+        if P(lo) >= p2:
+            return lo
+        return _root(lambda x: P(x) - p2, lo, hs1)
+
     if not P(hi) > Ps1:
         raise NoSolutionError(f"alpha={model.alpha!r}: no cylinder branch with the thread's pressure inside h < {hi:.3g}")
-
-    def h2_of(h1):
-        p1 = P(h1)
-        if P(hs2) >= p1:  # at the end of the bracket (h1 = hA): the root is the spinodal point itself
-            return hs2
-        return _root(lambda x: P(x) - p1, hs2, hi)
-
-    # Thread radii whose pressure is reachable on the cylinder branch: P(h1) in [P(hs2), P(hs1)].
-    if P(lo) < Ps2:
-        hA = _root(lambda x: P(x) - Ps2, lo, hs1)
-    else:
-        hA = lo
-    G = lambda h1: Tu(h2_of(h1)) - Tu(h1)  # noqa: E731
-    gA, gB = G(hA), G(hs1)
+    hB = _root(lambda x: P(x) - Ps1, hs2, hi)
+    G = lambda h2: Tu(h2) - Tu(h1_of(h2))  # noqa: E731
+    gA, gB = G(hs2), G(hB)
     if not gA * gB < 0:
         raise NoSolutionError(
             f"alpha={model.alpha!r}: equal-area construction not bracketed (G={gA:.3g}, {gB:.3g}) for {model.material!r}"
         )
-    h1 = _root(G, hA, hs1)
-    h2 = h2_of(h1)
+    h2 = _root(G, hs2, hB)
+    h1 = h1_of(h2)
     return CoexistenceResult(h1=h1, h2=h2, pbar=P(h1), Tbar=Tu(h1), alpha=model.alpha, material=model.material,
                              spinodal=(hs1, hs2))
