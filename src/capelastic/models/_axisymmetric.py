@@ -100,7 +100,7 @@ def check_q(q) -> np.ndarray:
     qa = np.asarray(q, dtype=float)
     bad = ~(np.isfinite(qa) & (qa > 0))
     if np.any(bad):
-        raise ValueError(f"q={qa[bad].ravel()[0]!r} is outside the admissible range 0 < q < inf")
+        raise ValueError(f"q={float(qa[bad].ravel()[0])!r} is outside the admissible range 0 < q < inf")
     return qa
 
 

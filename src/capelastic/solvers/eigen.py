@@ -403,7 +403,8 @@ class AxisymmetricMode:
     r"""Eigenfunctions of one mode across the radius (on the collocation grid, ``r[0] = 1``).
 
     :math:`u_r = U\cos qz`, :math:`u_z = W\sin qz`, :math:`p = P\cos qz` (times :math:`e^{\omega t}`),
-    velocity :math:`V = \omega U`; normalised to a unit surface displacement :math:`\eta = U(1) = 1`.
+    velocity :math:`V = \omega U`, total stresses :math:`T_{rr}` (cos) and :math:`T_{rz}` (sin);
+    normalised to a unit surface displacement :math:`\eta = U(1) = 1`.
     """
 
     q: float
@@ -414,6 +415,8 @@ class AxisymmetricMode:
     P: np.ndarray
     Vr: np.ndarray
     Vz: np.ndarray
+    Trr: np.ndarray
+    Trz: np.ndarray
     n: int
 
     def at(self, r_new) -> dict:
@@ -421,7 +424,7 @@ class AxisymmetricMode:
         from ..spectral import radial_grid
 
         g = radial_grid(self.n)
-        par = {"U": "odd", "W": "even", "P": "even", "Vr": "odd", "Vz": "even"}
+        par = {"U": "odd", "W": "even", "P": "even", "Vr": "odd", "Vz": "even", "Trr": "even", "Trz": "odd"}
         return {k: g.interpolate(getattr(self, k), p, r_new) for k, p in par.items()}
 
 
@@ -450,7 +453,7 @@ def marginal_alpha(model, q, *, n: int = 24):
 
     qa = check_q(q)
     if np.any(qa >= 1):
-        raise ValueError(f"q={qa[qa >= 1].ravel()[0]!r} is outside the admissible range 0 < q < 1 (capillary cut-off)")
+        raise ValueError(f"q={float(qa[qa >= 1].ravel()[0])!r} is outside the admissible range 0 < q < 1 (capillary cut-off)")
     n = _check_n(n)
     out = np.empty(qa.size)
     for i, qq in enumerate(qa.ravel()):

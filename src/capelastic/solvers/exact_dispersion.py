@@ -206,7 +206,7 @@ def marginal_alpha_exact(q):
 
     q = check_q(q)
     if np.any(q >= 1):
-        raise ValueError(f"q={q[q >= 1].ravel()[0]!r} is outside the admissible range 0 < q < 1 (capillary cut-off)")
+        raise ValueError(f"q={float(q[q >= 1].ravel()[0])!r} is outside the admissible range 0 < q < 1 (capillary cut-off)")
     return 1.0 / _K_stokes(q)
 
 
@@ -240,7 +240,11 @@ def _newton(f, w0, *, tol=1e-14, maxit=60, what=""):
     w = complex(w0)
     hist = []
     for it in range(maxit):
-        H, dH = f(w)
+        try:
+            H, dH = f(w)
+        except ZeroDivisionError as exc:
+            raise ConvergenceError(f"exact dispersion relation: {exc} (omega={w}) {what}",
+                                   {"history": hist, "omega": w}) from None
         if not (np.isfinite(H) and np.isfinite(dH)) or dH == 0:
             raise ConvergenceError(f"exact dispersion relation: non-finite residual at omega={w} {what}",
                                    {"history": hist, "omega": w})
