@@ -38,9 +38,22 @@ def _root(f, a, b):
 
 
 def _scan_range(model: SlenderModel) -> tuple[float, float]:
-    lo, hi = model.admissible_range() if model.material.domain_expr() is not None else (H_MIN, H_MAX)
-    # Stay 1e-10 inside the domain: at the locking radius itself W is infinite (Gent).
-    return max(lo * (1 + 1e-10), H_MIN), min(hi * (1 - 1e-10), H_MAX)
+    """Radii where the uniform-state kernels are finite: inside the material's domain (1e-10 in
+    from a locking radius, where W is infinite) and where W does not overflow (exponential laws)."""
+    cache = model.__dict__.setdefault("_scan", {})
+    if "range" not in cache:
+        lo, hi = model.admissible_range() if model.material.domain_expr() is not None else (H_MIN, H_MAX)
+        lo, hi = max(lo * (1 + 1e-10), H_MIN), min(hi * (1 - 1e-10), H_MAX)
+        k = model.kernels("uniform")
+        ok = lambda x: all(math.isfinite(f(x, model.par)) for f in (k.alpha_s, k.P, k.Tu))  # noqa: E731
+        if not ok(lo):
+            grid = np.geomspace(lo, 1.0, 200)
+            lo = grid[np.argmax([ok(x) for x in grid])] * 1.05
+        if not ok(hi):
+            grid = np.geomspace(hi, 1.0, 200)
+            hi = grid[np.argmax([ok(x) for x in grid])] / 1.05
+        cache["range"] = (lo, hi)
+    return cache["range"]
 
 
 def critical_point(material_or_model, **kw) -> CriticalPoint:
