@@ -319,3 +319,21 @@ def test_cli_dispersion_json(capsys):
     assert out["omega"][0] == pytest.approx(slender_growth_rate(0.2, 10.0, 1.0).real[()], rel=1e-12)
     assert main(["dispersion", "--alpha", "10", "--Oh", "-1"]) == 2
     assert "Oh=-1.0" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------------- example
+def test_fig4_example_runs_and_full_matches_exact(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "fig4_dispersion.py"
+    spec = importlib.util.spec_from_file_location("fig4_dispersion", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "fig4.png"
+    res = mod.main(str(out), nq=6)
+    assert out.stat().st_size > 1000
+    for alpha, r in res.items():
+        assert r["check"] < 1e-10
+        # eq:star (slender) is within 0.5% of the full fastest wavenumber: the paper's "excellent approximation"
+        assert r["fastest"].q == pytest.approx(r["q_star_slender"], rel=5e-3)
