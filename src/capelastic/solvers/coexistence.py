@@ -140,8 +140,11 @@ def coexistence(model: SlenderModel) -> CoexistenceResult:
     G = lambda h2: Tu(h2) - Tu(h1_of(h2))  # noqa: E731
     gA, gB = G(hs2), G(hB)
     if not gA * gB < 0:
+        # Near the critical point G ~ (h2 - h1)^3 sinks below rounding: say so rather than guess.
         raise NoSolutionError(
-            f"alpha={model.alpha!r}: equal-area construction not bracketed (G={gA:.3g}, {gB:.3g}) for {model.material!r}"
+            f"alpha={model.alpha!r}: equal-area construction not bracketed (G={gA:.3g}, {gB:.3g}) for "
+            f"{model.material!r}; alpha - alpha_c = {model.alpha - critical_point(model).alpha_c:.3g} is below the "
+            "conditioning limit of the tension difference (~1e-8 alpha_c) if it is that small"
         )
     h2 = _root(G, hs2, hB)
     h1 = h1_of(h2)
