@@ -154,6 +154,21 @@ def test_collocation_matches_exact_relation(alpha, Oh):
         assert np.max(np.abs(wn - wc) / np.abs(wc)) < 1e-10
 
 
+def test_viscous_liquid_through_the_capillary_cutoff():
+    """A liquid crosses omega = 0 exactly at q = 1; the pencil carries only the surface
+    displacement for liquids, so no spurious degenerate eigenvalue sits there."""
+    q = np.array([0.98, 0.99, 1.0, 1.01, 1.02])
+    for Oh in (0.05, 2.0):
+        wc = model(math.inf).growth_rate(q, Oh, return_complex=True)
+        we = exact_growth_rate(q, math.inf, Oh, return_complex=True)
+        assert abs(wc[2]) < 1e-13 and abs(we[2]) < 1e-13
+        k = np.arange(5) != 2
+        assert np.max(np.abs(wc - we)[k] / np.abs(we)[k]) < 1e-10
+        assert np.all(np.diff(wc.real) < 0)
+    mode = model(math.inf).eigenmode(0.6, 1.0)
+    assert mode.U[0] == pytest.approx(1.0) and np.allclose(mode.Vr, mode.omega * mode.U)
+
+
 @settings(max_examples=12, deadline=None)
 @given(la=st.floats(math.log(6.05), math.log(1e4)), Oh=st.floats(0.0, 10.0), frac=st.floats(0.02, 0.98))
 def test_growing_band_random_parameters(la, Oh, frac):

@@ -278,7 +278,7 @@ class AxisymmetricModel:
         Rows: :math:`V = \omega u` (2n), the definitions of :math:`T_{rr}, T_{rz}` (2n), momentum
         :math:`\omega V_r = T_{rr}' + qT_{rz} + (T_{rr} - T_{\theta\theta})/r`,
         :math:`\omega V_z = T_{rz}' + T_{rz}/r - qT_{zz}` (2n, surface rows replaced by the boundary
-        conditions) and continuity :math:`U' + U/r + qW = 0` (n, every point).
+        conditions) and continuity :math:`U' + U/r + qW = 0` (n, every point; on :math:`V` for a liquid).
         """
         g = self.grid(n)
         q = float(q)
@@ -293,11 +293,23 @@ class AxisymmetricModel:
         I = np.eye(n)
         Te = g.Te  # even fields W, V_z, T_rr in the offset basis (see RadialGrid)
         Rinv = np.diag(1.0 / g.r)
-        # companion rows: V = omega u
-        A[rVr, cVr] = I
-        B[rVr, cU] = I
-        A[rVz, cVz] = Te
-        B[rVz, cW] = Te
+        liquid = ia == 0.0
+        if not liquid:
+            # companion rows: V = omega u
+            A[rVr, cVr] = I
+            B[rVr, cU] = I
+            A[rVz, cVz] = Te
+            B[rVz, cW] = Te
+        else:
+            # A liquid has no reference state: only the surface displacement eta = U(1) is an
+            # unknown (omega eta = V_r(1), kin_bc); U(r < 1) = W = 0 are placeholders (infinite
+            # eigenvalues).  Without this, K = Oh omega vanishes at omega = 0 for every
+            # displacement field, a spurious, infinitely degenerate eigenvalue on the branch at q = 1.
+            A[rVr, cU] = I
+            A[rVr.start, cU.start] = 0.0
+            A[rVr.start, cVr.start] = 1.0
+            B[rVr.start, cU.start] = 1.0
+            A[rVz, cW] = I
         Se = self._stress_ops(self.stiffness, g, q)
         Sv = self._stress_ops(self._newtonian(), g, q)
         # definitions of the total stresses (pressure, elastic, viscous)
@@ -323,8 +335,12 @@ class AxisymmetricModel:
         B[rMz, cVz] = Te
         # continuity on the displacement (V = omega u carries it to the velocity); collocated at
         # every point, so the lambda_W (div u) I part of the tangent vanishes identically.
-        A[rC, cU] = g.Do + Rinv
-        A[rC, cW] = q * Te
+        if not liquid:
+            A[rC, cU] = g.Do + Rinv
+            A[rC, cW] = q * Te
+        else:
+            A[rC, cVr] = g.Do + Rinv
+            A[rC, cVz] = q * Te
         # surface r = 1 (grid index 0): normal and tangential stress (stress_bc)
         r0 = rMr.start
         A[r0, :] = 0.0

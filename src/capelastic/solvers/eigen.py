@@ -313,6 +313,11 @@ def default_n(model, q, Oh) -> int:
     ia = model.inv_alpha
     if ia == 0.0 and Oh == 0.0:
         return 12
+    if Oh == 0.0:
+        # inviscid solid: beyond q_m < 1 the mode oscillates like J1(|l| r) with |l| ~ sqrt(alpha)|omega|
+        # among a dense set of undamped shear waves (no unique branch, see docs); size n for the
+        # growing band only, or it would grow without bound with q.
+        q = np.minimum(q, 1.0)
     w = np.abs(slender_growth_rate(q, model.alpha, Oh)) + 0.02
     K = Oh * w + ia
     lmax = float(np.max(np.sqrt(q * q + w * w / K)))
@@ -321,12 +326,14 @@ def default_n(model, q, Oh) -> int:
 
 def kelvin_voigt_point(model, Oh):
     r"""The degenerate eigenvalue where :math:`K = \mathrm{Oh}\,\omega + 1/\alpha = 0` (the stress
-    vanishes for every displacement): :math:`-1/(\alpha\mathrm{Oh})`; 0 for a liquid; None for an
-    inviscid solid.  The shear modes of a Kelvin-Voigt solid accumulate there."""
+    vanishes for every displacement): :math:`-1/(\alpha\mathrm{Oh})` for a viscous solid, where its
+    shear modes accumulate; 0 for the inviscid liquid (steady vortical modes); None otherwise."""
     ia = model.inv_alpha
-    if Oh > 0:
-        return -ia / Oh
-    return 0.0 if ia == 0.0 else None
+    if ia == 0.0:
+        # liquids carry only eta (see AxisymmetricModel.operators): no degenerate point when
+        # viscous; the inviscid liquid keeps its (physical) steady vortical modes at omega = 0.
+        return 0.0 if Oh == 0.0 else None
+    return -ia / Oh if Oh > 0 else None
 
 
 def _pencil(model, Oh, n):
@@ -438,6 +445,8 @@ def eigenmode(model, q: float, Oh: float, *, n: int | None = None, **kw) -> Axis
     w, X = _branch(model, qa.reshape(1), Oh, n, kw.get("q_start", 0.02), kw.get("dq_max", 0.05), kw.get("tol", 1e-14))
     x = X[0] / X[0][0]  # U(1) = eta = 1
     f = model.unpack(x, n)
+    if model.inv_alpha == 0.0:  # a liquid carries only eta: the displacement is V / omega
+        f["U"], f["W"] = f["Vr"] / w[0], f["Vz"] / w[0]
     return AxisymmetricMode(q=float(qa), omega=complex(w[0]), r=model.grid(n).r.copy(), n=n, **f)
 
 

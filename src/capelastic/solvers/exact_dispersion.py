@@ -159,15 +159,20 @@ def dispersion_function(omega, q: float, alpha: float, Oh: float, _ydd: _YDD | N
     if ia == 0.0 and Oh == 0.0:
         return omega * omega - rhs, 2 * omega
     ydd = _ydd or _YDD(q)
-    if K == 0:
-        raise ZeroDivisionError("K = Oh*omega + 1/alpha = 0: the Kelvin-Voigt accumulation point")
-    delta = omega * omega / K
+    dK = Oh
+    if ia == 0.0:
+        # liquid: delta = omega/Oh, regular through omega = 0 (q = 1)
+        delta = omega / Oh
+        ddelta = 1.0 / Oh
+    else:
+        if K == 0:
+            raise ZeroDivisionError("K = Oh*omega + 1/alpha = 0: the Kelvin-Voigt accumulation point")
+        delta = omega * omega / K
+        ddelta = (2 * omega * K - omega * omega * dK) / (K * K)
     DY, dDY = ydd(delta)
     Y0 = ydd.y0 - 1.0
     bracket = 2 * q * q * DY - Y0
     H = 2 * q * q * K + omega * omega - 2 * q * R * K * bracket - rhs
-    dK = Oh
-    ddelta = (2 * omega * K - omega * omega * dK) / (K * K)
     dH = 2 * q * q * dK + 2 * omega - 2 * q * R * (dK * bracket + K * 2 * q * q * dDY * ddelta)
     return H, dH
 
