@@ -129,6 +129,10 @@ def test_stokes_limit_of_the_full_problem():
     qs = np.array([1e-3, 2e-3, 4e-3])
     d = np.abs(stokes_growth_rate(qs, math.inf, 1.0) - (1 - qs**2) / 6)
     assert np.polyfit(np.log(qs), np.log(d), 1)[0] == pytest.approx(4.0, abs=0.1)
+    # the closed form stays exact where the textbook relation has cancelled every digit
+    for Oh in (1e4, 1e6, 1e8):
+        w = exact_growth_rate(np.array([0.2, 0.5]), 20.0, Oh)
+        assert np.allclose(w, stokes_growth_rate(np.array([0.2, 0.5]), 20.0, Oh), rtol=max(10 / Oh**2, 1e-13))
     # with elasticity: omega = (K_S - 1/alpha)/Oh, the full problem at Oh = 1e3 within O(Oh^-2)
     w = model(20.0).growth_rate(0.3, 1e3)
     assert abs(w - stokes_growth_rate(0.3, 20.0, 1e3)) < 1e-5 * abs(w)
@@ -321,7 +325,7 @@ def test_exact_newton_failure_raises_convergence_error():
 
 
 # ---------------------------------------------------------------------------- CLI
-def test_cli_dispersion_json(capsys):
+def test_cli_dispersion_json(capsys, tmp_path):
     from capelastic.cli import main
 
     assert main(["dispersion", "--alpha", "10", "--Oh", "1", "--q", "0.2", "0.5", "--exact", "--json"]) == 0
@@ -332,6 +336,11 @@ def test_cli_dispersion_json(capsys):
     assert main(["dispersion", "--alpha", "10", "--Oh", "1", "--q", "0.2", "--model", "slender", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["omega"][0] == pytest.approx(slender_growth_rate(0.2, 10.0, 1.0).real[()], rel=1e-12)
+    png = tmp_path / "d.png"
+    assert main(["dispersion", "--alpha", "inf", "--Oh", "0", "--q", "0.3", "0.6", "--plot", str(png), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert png.stat().st_size > 1000 and out["alpha"] == "inf"
+    assert np.allclose(out["omega"], rayleigh_growth_rate(np.array([0.3, 0.6])).real, rtol=1e-12)
     assert main(["dispersion", "--alpha", "10", "--Oh", "-1"]) == 2
     assert "Oh=-1.0" in capsys.readouterr().err
 

@@ -117,6 +117,8 @@ class RadialGrid:
         self.DeT = self.De.copy()
         self.DeT[:, 0] = 0.0  # derivative of a constant, exactly
         self._x = x
+        for a in (self.r, self.De, self.Do, self.D2e, self.D2o, self.Te, self.DeT):
+            a.setflags(write=False)  # shared through radial_grid's cache
 
     def __repr__(self):
         return f"RadialGrid(n={self.n})"

@@ -127,10 +127,11 @@ def refine(A, B, omega, x=None, *, tol: float = 1e-14, maxit: int = 12, raise_on
     N = A.shape[0]
     omega = complex(omega)
     if x is None:
+        # one inverse-iteration step from a fixed pseudo-random vector (omega must not be an
+        # eigenvalue to rounding: shift it off by a relative 1e-10)
         rng = np.random.default_rng(12345)
-        M = A - omega * B
-        M = M + (np.abs(M).max() * 1e-14) * np.eye(N) * (np.linalg.cond(M) > 1e15)
-        x = np.linalg.solve(M, B @ (rng.standard_normal(N) + 0j) + A @ (rng.standard_normal(N) * 1e-3))
+        M = A - omega * (1 + 1e-10) * B
+        x = np.linalg.solve(M, B @ (rng.standard_normal(N) + 0j))
     x = np.asarray(x, dtype=complex)
     c = np.conj(x) / np.vdot(x, x)
     J = np.zeros((N + 1, N + 1), dtype=complex)
@@ -340,6 +341,8 @@ def _pencil(model, Oh, n):
     cache = model.__dict__.setdefault("_pencils", {})
     key = (float(Oh), int(n))
     if key not in cache:
+        if len(cache) >= 8:  # bounded: a sweep over Oh must not keep every pencil
+            cache.pop(next(iter(cache)))
         cache[key] = QuadraticInQ(lambda qq: model.operators(qq, Oh, n))
     return cache[key]
 
@@ -385,6 +388,13 @@ def growth_rate(model, q, Oh, *, n: int | None = None, return_complex: bool = Fa
     Returns
     -------
     float or ndarray (shape of q)
+
+    Notes
+    -----
+    The capillary branch is unique in the growing band and for liquids; for viscous solids past
+    the Kelvin-Voigt point :math:`-1/(\alpha\mathrm{Oh})` and for inviscid solids past
+    :math:`q_m` the branch runs among shear modes and the value is an eigenvalue of the problem
+    continued by eigenvector overlap (docs/axisymmetric.md, "The capillary branch").
     """
     q, Oh, _ = _checks(model, q, Oh, n)
     n = default_n(model, q, Oh) if n is None else _check_n(n)
