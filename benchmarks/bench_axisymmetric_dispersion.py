@@ -32,7 +32,7 @@ import scipy.linalg as sl
 import capelastic as ce
 from capelastic import codegen
 from capelastic.models._axisymmetric import AxisymmetricModel
-from capelastic.solvers.eigen import default_n, finite_eigenpairs
+from capelastic.solvers.eigen import default_n
 from capelastic.solvers.exact_dispersion import exact_growth_rate, slender_growth_rate
 
 ALPHA, OH = 10.0, 1.0
