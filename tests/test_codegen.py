@@ -56,7 +56,9 @@ def test_statics_derive_nothing_of_dynamics(fresh_cache):
     _, first, _ = fresh_cache
     # the spinodal needs the uniform kernels only: no other module kind, no solver imported
     assert {e["kind"] for e in first["events"]} == {"slender-uniform"}
-    assert first["solvers"] in ([], ["capelastic.solvers"])
+    # the flat public API imports the statics solvers (pure Python, nothing derived); the dynamics
+    # and eigen solvers, which register dynamics kernels, stay unimported
+    assert not {"capelastic.solvers.timestepping", "capelastic.solvers.eigen"} & set(first["solvers"])
     static = {"w", "E", "lagrangian", "pressure", "tension", "uniform_pressure", "uniform_tension", "spinodal"}
     assert set(first["derived"]) <= static
     assert "spinodal" in first["derived"]
@@ -83,7 +85,7 @@ def test_cache_info_and_clear_cli(fresh_cache, monkeypatch):
     cache = Path(fresh_cache[0])  # leaves it populated again at the end (other tests read it)
     info = json.loads(_run(["-m", "capelastic", "cache", "info", "--json"], cache).stdout)
     assert info["cache_dir"] == str(cache)
-    assert info["modules"] == 1 and info["kinds"] == {"slender_uniform": 1} and info["bytes"] > 0
+    assert info["modules"] == 1 and info["kinds"] == {"slender-uniform": 1} and info["bytes"] > 0
     assert list(cache.glob("_ce_*.py")) and list((cache / "__pycache__").glob("_ce_*"))
     cleared = json.loads(_run(["-m", "capelastic", "cache", "clear", "--json"], cache).stdout)
     assert cleared["removed"] >= 2 and cleared["cache_dir"] == str(cache)

@@ -19,8 +19,36 @@ from .models import SlenderModel
 from .results.profile import Profile
 from .results.uniform import CoexistenceResult, CriticalPoint
 from .solvers.coexistence import coexistence, critical_point, spinodal_radii
-from .solvers.dispersion import onset
-from .solvers.selection import SelectedState, bead_asymptote, selection_radius
+
+# Heavier parts load on first use (PEP 562): a statics run or `capelastic coexistence` does not pay
+# for the dynamics, eigen or sweep modules at start-up.
+_LAZY = {
+    "onset": "solvers.dispersion",
+    "SelectedState": "solvers.selection", "bead_asymptote": "solvers.selection",
+    "selection_radius": "solvers.selection",
+    "AxisymmetricModel": "models._axisymmetric",
+    "exact_growth_rate": "solvers.exact_dispersion", "exact_fastest_mode": "solvers.exact_dispersion",
+    "exact_cutoff": "solvers.exact_dispersion", "marginal_alpha_exact": "solvers.exact_dispersion",
+    "rayleigh_growth_rate": "solvers.exact_dispersion", "stokes_growth_rate": "solvers.exact_dispersion",
+    "slender_growth_rate": "solvers.exact_dispersion",
+    "sweep": "sweeps", "SweepResult": "sweeps",
+    "phase_map": "phase_map", "PhaseMap": "phase_map",
+}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'capelastic' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "__version__",
@@ -32,6 +60,11 @@ __all__ = [
     # solvers and results
     "coexistence", "critical_point", "spinodal_radii", "onset", "bead_asymptote", "selection_radius",
     "CoexistenceResult", "CriticalPoint", "Profile", "SelectedState",
+    # full axisymmetric linear stability
+    "AxisymmetricModel", "exact_growth_rate", "exact_fastest_mode", "exact_cutoff", "marginal_alpha_exact",
+    "rayleigh_growth_rate", "stokes_growth_rate", "slender_growth_rate",
+    # sweeps and the phase map
+    "sweep", "SweepResult", "phase_map", "PhaseMap",
     # errors
     "CapelasticError", "MaterialError", "AdmissibilityError", "NoSolutionError", "ConvergenceError",
     "CheckpointError",

@@ -289,7 +289,7 @@ def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_
 
 
 def profile(model: SlenderModel, pbar: float, Tbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS,
-            near: float = 0.25) -> Profile:
+            near: float = 0.1) -> Profile:
     r"""The periodic equilibrium profile with constants :math:`(\bar p, \bar T)` between its turning points.
 
     The turning points are consecutive roots of F with F > 0 (and D > 0) between them.  A turning

@@ -95,7 +95,7 @@ def selection_radius(alpha: float, Oh: float) -> float:
     return (1.5 * math.pi * math.sqrt((2 + 3 * math.sqrt(2) * Oh) / (1 - 6 / alpha))) ** (1 / 3)
 
 
-def _upper_end(model, k, pbar, T, hm, c_hi, near=0.25):
+def _upper_end(model, k, pbar, T, hm, c_hi, near=0.1):
     Fc = k._F(c_hi, pbar, T, model.par)
     if not Fc < 0:
         return None
