@@ -43,13 +43,29 @@ def ce_pressure(h, N, bc, dz, hB, par, P, dPm, dPc, dPp):
 
 
 @nb.njit(cache=True)
+def ce_pressure0(h, N, bc, dz, hB, par, P):
+    # pressures only (the residual needs no derivatives)
+    for i in range(N):
+        if bc == 0:
+            im = i - 1 if i > 0 else N - 1
+            ip = i + 1 if i < N - 1 else 0
+            P[i] = pic0(h[im], h[i], h[ip], dz, par)
+        elif i == 0:
+            P[i] = pic0(h[0], h[0], h[1], dz, par)
+        elif i == N - 1:
+            P[i] = pir0(h[N - 2], h[N - 1], hB, dz, par)
+        else:
+            P[i] = pic0(h[i - 1], h[i], h[i + 1], dz, par)
+
+
+@nb.njit(cache=True)
 def ce_rhs(y, N, nv, bc, dz, Oh, hB, par, f, P, dPm, dPc, dPp, h):
     """f = dy/dt of the semi-discrete equations; False if some A <= 0 or a value is not finite."""
     for i in range(N):
         if not (y[i] > 0.0):
             return False
         h[i] = math.sqrt(y[i])
-    ce_pressure(h, N, bc, dz, hB, par, P, dPm, dPc, dPp)
+    ce_pressure0(h, N, bc, dz, hB, par, P)
     # mass: dA_i/dt = -(F_{i+1} - F_i)/dz, F_j = A_f v_j with A_f the mean of the two cells
     for i in range(N):
         if bc == 0:
@@ -101,6 +117,12 @@ def ce_jac(y, N, nv, bc, dz, Oh, hB, par, rows, cols, vals, P, dPm, dPc, dPp, h)
             return -1
         h[i] = math.sqrt(y[i])
     ce_pressure(h, N, bc, dz, hB, par, P, dPm, dPc, dPp)
+    return ce_jac_p(y, N, nv, bc, dz, Oh, rows, cols, vals, dPm, dPc, dPp, h)
+
+
+@nb.njit(cache=True)
+def ce_jac_p(y, N, nv, bc, dz, Oh, rows, cols, vals, dPm, dPc, dPp, h):
+    # the Jacobian given h and the pressure derivatives of the same state (as left by ce_rhs)
     k = 0
     for i in range(N):
         if bc == 0:
@@ -288,22 +310,39 @@ def ce_wnorm(x, yref1, yref2, rtol, atol):
 
 # ------------------------------------------------------------------ variable-step BDF2
 @nb.njit(cache=True)
-def ce_bdf2(yn, ym1, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
+def ce_factor(yJ, gJ, N, nv, bc, dz, Oh, hB, par, pos, kl, ku, ab, rows, cols, vals, fw, P, dPm, dPc, dPp, hw):
+    """LU of gJ I - J(yJ) into ab; False if the state is invalid or a pivot vanishes."""
+    nnz = ce_jac(yJ, N, nv, bc, dz, Oh, hB, par, rows, cols, vals, P, dPm, dPc, dPp, hw)
+    if nnz < 0:
+        return False
+    ce_band_assemble(rows, cols, vals, nnz, pos, kl, ku, -1.0, gJ, ab)
+    return ce_band_lu(ab, kl, ku)
+
+
+@nb.njit(cache=True)
+def ce_bdf2(yn, ym1, yJ, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
             t_end, t_snap, max_steps, rtol, atol, dt_fixed, steady_tol, newton_tol, diag_out):
     """Advance by accepted steps of variable-step BDF2 (BDF1 for the very first step).
 
-    State (updated in place): yn (current), ym1 (previous), tinfo = [t_n, t_{n-1}, next dt],
-    iinfo = [n_history (1: only yn valid), accepted steps, rejected steps, Newton iterations].
+    Simplified Newton: the LU of gJ I - J(yJ) is reused over iterations and steps while the BDF
+    coefficient a0/dt stays within 30% of gJ and Newton converges fast; it is rebuilt at the last
+    accepted state otherwise.  (yJ, gJ) are part of the state, so a restart rebuilds the very same
+    matrix and continues bit for bit.
+
+    State (updated in place): yn (current), ym1 (previous), yJ (Jacobian state),
+    tinfo = [t_n, t_{n-1}, next dt, gJ (0: none)],
+    iinfo = [n_history (1: only yn valid), accepted steps, rejected steps, Newton iterations,
+    factorisations].
     diag_out[k] = (t, dt, volume, free energy, kinetic, dissipation, max|v|, error norm).
     Returns (status, rows written): status 0 buffer/step limit, 1 t_end, 2 steady, 3 snapshot
     time passed, -1 step size underflow.
     """
     n = N + nv
-    nb_ = 2 * kl + ku + 1
     ab = np.zeros((kl + ku + 1, n))
-    rows = np.zeros(5 * N + 14 * nv + 8, dtype=np.int64)
-    cols = np.zeros(5 * N + 14 * nv + 8, dtype=np.int64)
-    vals = np.zeros(5 * N + 14 * nv + 8)
+    m_ = 5 * N + 14 * nv + 8
+    rows = np.zeros(m_, dtype=np.int64)
+    cols = np.zeros(m_, dtype=np.int64)
+    vals = np.zeros(m_)
     P = np.zeros(N)
     dPm = np.zeros(N)
     dPc = np.zeros(N)
@@ -311,14 +350,18 @@ def ce_bdf2(yn, ym1, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
     hw = np.zeros(N)
     fn = np.zeros(n)
     fy = np.zeros(n)
+    fw = np.zeros(n)
     y = np.zeros(n)
     yp = np.zeros(n)
-    R = np.zeros(n)
     bp = np.zeros(n)
     lte = np.zeros(n)
     dg = np.zeros(5)
     if not ce_rhs(yn, N, nv, bc, dz, Oh, hB, par, fn, P, dPm, dPc, dPp, hw):
         return -1, 0
+    if tinfo[3] > 0.0:
+        if not ce_factor(yJ, tinfo[3], N, nv, bc, dz, Oh, hB, par, pos, kl, ku, ab, rows, cols, vals, fw,
+                         P, dPm, dPc, dPp, hw):
+            tinfo[3] = 0.0
     written = 0
     eps = 2.220446049250313e-16
     while True:
@@ -348,7 +391,7 @@ def ce_bdf2(yn, ym1, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
             a0 = (1.0 + 2.0 * w) / (1.0 + w)
             a1 = -(1.0 + w)
             a2 = w * w / (1.0 + w)
-            # Hermite predictor through y_{n-1}, y_n with slope f_n; its error h^2 (h+h1)/6 y'''
+            # Hermite predictor through y_{n-1}, y_n with slope f_n; its error is h^2 (h+h1)/6 y'''
             for kk in range(n):
                 cc = (ym1[kk] - yn[kk] + h1 * fn[kk]) / (h1 * h1)
                 yp[kk] = yn[kk] + h * fn[kk] + h * h * cc
@@ -356,50 +399,71 @@ def ce_bdf2(yn, ym1, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
             r3 = (a1 * (-h) ** 3 + a2 * (-(h + h1)) ** 3) / 6.0
             Cb = r3 / a0
             Cfac = Cb / (Cp - Cb)
+        c = a0 / h
+        fresh = False
+        gJ = tinfo[3]
+        if gJ <= 0.0 or abs(c / gJ - 1.0) > 0.3:
+            for kk in range(n):
+                yJ[kk] = yn[kk]
+            tinfo[3] = c
+            iinfo[4] += 1
+            fresh = True
+            if not ce_factor(yJ, c, N, nv, bc, dz, Oh, hB, par, pos, kl, ku, ab, rows, cols, vals, fw,
+                             P, dPm, dPc, dPp, hw):
+                tinfo[3] = 0.0
+                iinfo[2] += 1
+                if dt_fixed > 0.0:
+                    return -1, written
+                tinfo[2] = 0.25 * h
+                continue
         for kk in range(n):
             y[kk] = yp[kk]
         converged = False
-        dprev = 1e300
-        for it in range(12):
+        dprev = 0.0
+        for it in range(10):
             iinfo[3] += 1
             if not ce_rhs(y, N, nv, bc, dz, Oh, hB, par, fy, P, dPm, dPc, dPp, hw):
                 break
             for kk in range(n):
-                R[kk] = -((a0 * y[kk] + a1 * yn[kk] + a2 * ym1[kk]) / h - fy[kk])
-            nnz = ce_jac(y, N, nv, bc, dz, Oh, hB, par, rows, cols, vals, P, dPm, dPc, dPp, hw)
-            if nnz < 0:
-                break
-            ce_band_assemble(rows, cols, vals, nnz, pos, kl, ku, -1.0, a0 / h, ab)
-            if not ce_band_lu(ab, kl, ku):
-                break
-            for kk in range(n):
-                bp[pos[kk]] = R[kk]
+                bp[pos[kk]] = -((a0 * y[kk] + a1 * yn[kk] + a2 * ym1[kk]) / h - fy[kk])
             ce_band_solve(ab, kl, ku, bp)
             dmax = 0.0
             ymax = 0.0
             for kk in range(n):
                 d = bp[pos[kk]]
+                lte[kk] = d
                 y[kk] += d
                 dmax = max(dmax, abs(d))
                 ymax = max(ymax, abs(y[kk]))
-            for kk in range(n):
-                lte[kk] = bp[pos[kk]]
             dn = ce_wnorm(lte, y, yn, rtol, atol)
             if not math.isfinite(dn):
                 break
-            if dn <= newton_tol or dmax <= 8.0 * eps * ymax:
+            if dmax <= 8.0 * eps * ymax:
                 converged = True
                 break
-            if it >= 3 and dn > 0.9 * dprev:
-                break
+            if it == 0:
+                if dn <= 0.1 * newton_tol:
+                    converged = True
+                    break
+            else:
+                rate = dn / dprev
+                if rate >= 0.8:
+                    break
+                if rate / (1.0 - rate) * dn <= newton_tol:
+                    converged = True
+                    break
             dprev = dn
         if converged:
             converged = ce_rhs(y, N, nv, bc, dz, Oh, hB, par, fy, P, dPm, dPc, dPp, hw)
         if not converged:
+            if not fresh:
+                tinfo[3] = 0.0  # stale Jacobian: rebuild it and retry the same step
+                continue
             iinfo[2] += 1
             if dt_fixed > 0.0:
                 return -1, written
             tinfo[2] = 0.25 * h
+            tinfo[3] = 0.0
             continue
         if first:
             for kk in range(n):
@@ -426,10 +490,12 @@ def ce_bdf2(yn, ym1, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
             tinfo[0] = t_end
         iinfo[0] = 2
         iinfo[1] += 1
+        if it >= 3:
+            tinfo[3] = 0.0  # slow Newton convergence: refresh the Jacobian at the next step
         if dt_fixed <= 0.0:
             fac = 5.0 if err == 0.0 else min(2.0, max(0.2, 0.9 * err ** (-1.0 / (order + 1.0))))
-            if first:
-                fac = min(fac, 2.0)
+            if 1.0 < fac < 1.2:
+                fac = 1.0  # keep the factorisation: small step changes gain little
             tinfo[2] = h * fac
         else:
             tinfo[2] = dt_fixed

@@ -75,6 +75,8 @@ def _build_dynamics(model):
     pir = (left + wall + E1) / (2 * hC)
     K = codegen.Kernel
     return [
+        K("pic0", pic, (hL, hC, hR, dz)),
+        K("pir0", pir, (hL, hC, hB, dz)),
         K("pic", (pic, sp.diff(pic, hL), sp.diff(pic, hC), sp.diff(pic, hR)), (hL, hC, hR, dz)),
         K("pir", (pir, sp.diff(pir, hL), sp.diff(pir, hC)), (hL, hC, hB, dz)),
         K("surf", s.subs({h: hm, hp: g}, simultaneous=True), (hm, g)),
@@ -82,7 +84,7 @@ def _build_dynamics(model):
     ]
 
 
-register_kernel_kind(_KIND, ("pic", "pir", "surf", "Eh"), _build_dynamics, templates=(_TEMPLATE,))
+register_kernel_kind(_KIND, ("pic0", "pir0", "pic", "pir", "surf", "Eh"), _build_dynamics, templates=(_TEMPLATE,))
 
 
 # --------------------------------------------------------------------------- discretisation
@@ -303,7 +305,7 @@ def _append(f, diag_rows, snaps):
         g["v"][n0:] = np.array([s[2] for s in snaps])
 
 
-def _write_checkpoint(f, yn, ym1, tinfo, iinfo, extra):
+def _write_checkpoint(f, yn, ym1, yJ, tinfo, iinfo, extra):
     from ..results._hdf5 import write_dataset
 
     if "checkpoint" in f:
@@ -311,8 +313,10 @@ def _write_checkpoint(f, yn, ym1, tinfo, iinfo, extra):
     c = f.create_group("checkpoint")
     write_dataset(c, "y", yn, "mixed", "current state [h^2 at cells, v at faces]")
     write_dataset(c, "y_prev", ym1, "mixed", "previous accepted state (BDF2 history)")
-    write_dataset(c, "tinfo", tinfo, "sqrt(rho h0^3/gamma)", "[t_n, t_(n-1), next step size]")
-    write_dataset(c, "iinfo", iinfo, "1", "[history length, accepted, rejected, Newton iterations]")
+    write_dataset(c, "y_jac", yJ, "mixed", "state of the reused Newton Jacobian")
+    write_dataset(c, "tinfo", tinfo, "sqrt(rho h0^3/gamma)",
+                  "[t_n, t_(n-1), next step size, a0/dt of the reused Newton matrix]")
+    write_dataset(c, "iinfo", iinfo, "1", "[history length, accepted, rejected, Newton iterations, factorisations]")
     for k, v in extra.items():
         c.attrs[k] = v
     c.attrs["complete"] = True
@@ -340,12 +344,15 @@ def _read_checkpoint(path, model, Oh, disc):
         c = f["checkpoint"]
         yn = np.array(c["y"], dtype=float)
         ym1 = np.array(c["y_prev"], dtype=float)
+        yJ = np.array(c["y_jac"], dtype=float)
         tinfo = np.array(c["tinfo"], dtype=float)
         iinfo = np.array(c["iinfo"], dtype=np.int64)
         n = disc.N + disc.nv
-        if yn.shape != (n,) or ym1.shape != (n,) or tinfo.shape != (3,) or iinfo.shape != (4,):
+        if (yn.shape != (n,) or ym1.shape != (n,) or yJ.shape != (n,) or tinfo.shape != (4,)
+                or iinfo.shape != (5,)):
             raise CheckpointError(f"{path}: checkpoint arrays have wrong shapes for n={disc.N}")
-        if not (np.all(np.isfinite(yn)) and np.all(np.isfinite(ym1)) and np.all(np.isfinite(tinfo))):
+        if not (np.all(np.isfinite(yn)) and np.all(np.isfinite(ym1)) and np.all(np.isfinite(yJ))
+                and np.all(np.isfinite(tinfo))):
             raise CheckpointError(f"{path}: checkpoint contains non-finite values")
         extra = dict(c.attrs)
         diag = np.stack([np.array(f["diagnostics"][k]) for k in _DIAG_NAMES], axis=1)
@@ -355,7 +362,7 @@ def _read_checkpoint(path, model, Oh, disc):
         raise CheckpointError(f"{path}: corrupt checkpoint file (missing {exc})") from None
     finally:
         f.close()
-    return yn, ym1, tinfo, iinfo, extra, diag, snaps
+    return yn, ym1, yJ, tinfo, iinfo, extra, diag, snaps
 
 
 # --------------------------------------------------------------------------- driver
@@ -453,7 +460,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     prior_diag = np.zeros((0, len(_DIAG_NAMES)))
     prior_snaps = None
     if restart is not None:
-        yn, ym1, tinfo, iinfo, extra, prior_diag, prior_snaps = _read_checkpoint(restart, model, Oh, disc)
+        yn, ym1, yJ, tinfo, iinfo, extra, prior_diag, prior_snaps = _read_checkpoint(restart, model, Oh, disc)
         next_snap = float(extra.get("next_snapshot", np.inf))
         for kk, v in settings.items():
             if kk in extra and float(extra[kk]) != v:
@@ -461,8 +468,9 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     else:
         yn = _initial_state(disc, amplitude, mode, seed, initial)
         ym1 = yn.copy()
-        tinfo = np.array([0.0, 0.0, float(dt0) if dt is None else float(dt)])
-        iinfo = np.zeros(4, dtype=np.int64)
+        yJ = yn.copy()
+        tinfo = np.array([0.0, 0.0, float(dt0) if dt is None else float(dt), 0.0])
+        iinfo = np.zeros(5, dtype=np.int64)
         iinfo[0] = 1
         next_snap = float(snapshot_dt) if snapshot_dt else np.inf
 
@@ -510,7 +518,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
                     break
             left = min(left, checkpoint_every - since_ckpt)
             t_before = tinfo[0]
-            status, m = k.ce_bdf2(yn, ym1, tinfo, iinfo, disc.N, disc.nv, disc.bc, disc.dz, Oh, disc.hB, disc.par,
+            status, m = k.ce_bdf2(yn, ym1, yJ, tinfo, iinfo, disc.N, disc.nv, disc.bc, disc.dz, Oh, disc.hB, disc.par,
                                   disc.pos, disc.kl, disc.ku, t_end, next_snap, left, float(rtol), float(atol),
                                   dt_fixed, float(steady_tol), float(newton_tol), buf)
             if m:
@@ -536,7 +544,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
             if since_ckpt >= checkpoint_every:
                 if f is not None:
                     _append(f, pending, snaps_buf)
-                    _write_checkpoint(f, yn, ym1, tinfo, iinfo, {**settings, "next_snapshot": next_snap})
+                    _write_checkpoint(f, yn, ym1, yJ, tinfo, iinfo, {**settings, "next_snapshot": next_snap})
                 pending, snaps_buf = [], []
                 since_ckpt = 0
             if wall_time is not None and time.perf_counter() - t0_wall > float(wall_time):
@@ -555,7 +563,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     new_diag = np.concatenate(rows, axis=0) if rows else np.zeros((0, len(_DIAG_NAMES)))
     if f is not None:
         _append(f, pending, snaps_buf)
-        _write_checkpoint(f, yn, ym1, tinfo, iinfo, {**settings, "next_snapshot": next_snap})
+        _write_checkpoint(f, yn, ym1, yJ, tinfo, iinfo, {**settings, "next_snapshot": next_snap})
         f.attrs["status"] = reason
         f.close()
     # full history (including the part before a restart)
@@ -565,6 +573,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
         st = [(float(t), hh, vv) for t, hh, vv in zip(*prior_snaps)] + st
     return EvolutionResult.from_run(model, Oh, disc, yn, all_diag, st, reason,
                                     {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
+                                     "factorisations": int(iinfo[4]),
                                      "wall_s": time.perf_counter() - t0_wall}, output)
 
 
