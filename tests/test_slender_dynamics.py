@@ -364,8 +364,14 @@ def test_selected_state_reached_by_dynamics(nh50, steady50):
     pytest.importorskip("capelastic.solvers.selection")
     fm, r = steady50
     sel = nh50.selected_state(1.0)
-    assert r.h.min() == pytest.approx(sel.h_min, rel=5e-3)
-    assert r.h.max() == pytest.approx(sel.h_max, rel=5e-3)
+    r2 = nh50.evolve(Oh=1.0, length=fm.wavelength, n=128, mode=1, amplitude=0.01, output=None)
+    for name in ("h_min", "h_max"):
+        e1, e2 = getattr(r, name) - getattr(sel, name), getattr(r2, name) - getattr(sel, name)
+        assert abs(e2) < 2e-4 * getattr(sel, name)
+        assert 3.5 < e1 / e2 < 4.5  # second-order convergence of the time-stepped state to it
+        # Richardson-extrapolated dynamics and the selected equilibrium agree far below the grid error
+        assert getattr(r2, name) + (getattr(r2, name) - getattr(r, name)) / 3 == pytest.approx(
+            getattr(sel, name), rel=2e-6)
 
 
 # --------------------------------------------------------------------------- CLI

@@ -454,6 +454,16 @@ def ce_bdf2(yn, ym1, yJ, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
                     break
             dprev = dn
         if converged:
+            # The scheme conserves sum(A) exactly; the linear solves (with a reused LU) only up to
+            # their round-off, which would accumulate over 1e4+ steps: remove it uniformly.
+            s1 = 0.0
+            s0 = 0.0
+            for kk in range(N):
+                s1 += y[kk]
+                s0 += yn[kk]
+            corr = (s1 - s0) / N
+            for kk in range(N):
+                y[kk] -= corr
             converged = ce_rhs(y, N, nv, bc, dz, Oh, hB, par, fy, P, dPm, dPc, dPp, hw)
         if not converged:
             if not fresh:
