@@ -328,18 +328,18 @@ def build_panel(kind, prm, t0, t1, n, pb, T, par, qd, row):
 
 
 @nb.njit(cache=True)
-def panel_edges_cluster(v0, va, vspan):
-    # Graded panel edges in v from va down to max(v0, va - vspan): lengths 1/4, 1/4, 1/2, 1, 2, ...
-    # (short near the top, where y = O(1) and the map h(v) bends; long in the exponential tail)
+def panel_edges_cluster(v0, va, vspan, first, growth):
+    # Graded panel edges in v from va down to max(v0, va - vspan): lengths first, first, first*growth,
+    # ... (short near the top, where y = O(1) and the map h(v) bends; long in the exponential tail)
     edges = np.empty(64)
     edges[0] = va
     k = 1
-    L = 0.25
+    L = first
     lo = max(v0, va - vspan)
     while edges[k - 1] > lo and k < 63:
         e = edges[k - 1] - L
         if k >= 2:
-            L *= 2.0
+            L *= growth
         if e < lo + 1e-3:
             e = lo
         edges[k] = e

@@ -43,6 +43,9 @@ N_CHEB = 24
 N_GAUSS = 20
 #: Span in v = log y of the graded panels at a plateau: beyond it dz/dv is constant to e^-40.
 V_SPAN = 40.0
+#: First panel length and growth factor of the graded cluster panels (in the log variable).
+PANEL_FIRST = 0.25
+PANEL_GROWTH = 2.0
 
 _GL: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
@@ -104,14 +107,14 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
         if ell == -math.inf:
             # double root: panels in xi = log|h - c|, no inversion needed
             xi = math.log(abs(h_edge - c))
-            edges = k.panel_edges_cluster(-math.inf, xi, vspan)
+            edges = k.panel_edges_cluster(-math.inf, xi, vspan, PANEL_FIRST, PANEL_GROWTH)
             out = [(3, [c, sig, ell, 0.0], e0, e1) for e0, e1 in zip(edges[:-1], edges[1:])]
             return out, np.array([2.0, c, sig, ell, edges[0], 0.0, slope, Mc])
         v_edge = k.cluster_v(c, sig, ell, h_edge, pbar, par, qd)
         v0 = 0.5 * ell if ell > -math.inf else -math.inf
         if not v_edge > v0:
             raise NoSolutionError(f"thread turning point beyond the panel edge (c={c!r}, log eps={ell!r})")
-        edges = k.panel_edges_cluster(v0, v_edge, vspan)
+        edges = k.panel_edges_cluster(v0, v_edge, vspan, PANEL_FIRST, PANEL_GROWTH)
         out = []
         for e0, e1 in zip(edges[:-1], edges[1:]):
             yg = k._v_to_y(e1, ell)

@@ -1,0 +1,141 @@
+"""Work-precision of the COAS front at alpha = 102 (neo-Hookean): capelastic's quadrature against
+scipy solve_ivp (DOP853, LSODA) on the second-order profile equation nd_P, measured in one run.
+
+Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_profiles.py
+
+The error is max |h(z) - h_ref(z)| over 120 points of z in [-3, 30], with the reference from a
+40-digit mpmath quadrature of z(h) (independent of both solvers): for a computed pair (z_i, h_i)
+the error in h is |z_i - z_ref(h_i)| * |h'(h_i)|.  The time is what a user waits for the whole
+front, once compiled: capelastic = build the front + evaluate h at the 120 points; solve_ivp =
+integrate from the middle of the front to both ends with dense output + evaluate.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import timeit
+
+import mpmath as mp
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import capelastic as ce
+from capelastic.solvers.profiles import End, build_branch
+from capelastic.results.profile import Profile
+
+ALPHA = 102.0
+Z = np.linspace(-3.0, 30.0, 120)
+
+
+def reference():
+    mp.mp.dps = 40
+    a = mp.mpf(ALPHA)
+    P = lambda h: 1 / h + (2 * h**2 - 1 / (2 * h**4)) / a  # noqa: E731
+    Tu = lambda h: h + (1 / h**2 - h**4) / a  # noqa: E731
+    co = ce.SlenderModel(ce.NeoHookean(), alpha=ALPHA).coexistence()
+    h1, h2 = mp.findroot([lambda x, y: P(x) - P(y), lambda x, y: Tu(x) - Tu(y)], (mp.mpf(co.h1), mp.mpf(co.h2)))
+    pb, T = P(h1), Tu(h1)
+
+    def slope(h):
+        D = T - (1 / (2 * h**2) + h**4) / a + pb * h**2
+        return mp.sqrt((4 * h**2 - D**2) / D**2)
+
+    hmid = (h1 + h2) / 2
+
+    def err(z, h):
+        out = 0.0
+        for zi, hi in zip(z, h):
+            hi = mp.mpf(float(hi))
+            if not (h1 < hi < h2):
+                # beyond the plateau: the error is the distance from the band
+                out = max(out, float(max(h1 - hi, hi - h2, 0)))
+                continue
+            zr = mp.quad(lambda x: 1 / slope(x), [hmid, hi])
+            out = max(out, float(abs(zi - zr) * slope(hi)))
+        return out
+
+    return err, float(h1), float(h2), float(pb), float(T)
+
+
+def ours(model, n, ng):
+    co = model.coexistence()
+    k = model.kernels("profile")
+
+    def run():
+        d = build_branch(model, co.pbar, co.Tbar, End("cluster", co.h1), End("cluster", co.h2), n=n, n_gauss=ng)
+        p = Profile(model, "front", d)
+        p._shift(float(p._z_of_rising(np.array([0.5 * (co.h1 + co.h2)]))[0]))
+        return p.h(Z)
+
+    return run
+
+
+def baseline(method, rtol, h1, h2, pb, T):
+    a = ALPHA
+
+    def rhs(z, y):  # nd_P solved for h'' (plain Python, as a user would write it)
+        h, hp = y
+        q = 1 + hp * hp
+        Pel = (2 * h * h - 1 / (2 * h**4)) / a
+        return [hp, q / h + q**1.5 * (Pel - pb)]
+
+    hm = 0.5 * (h1 + h2)
+    D = T - (1 / (2 * hm**2) + hm**4) / a + pb * hm**2
+    s0 = math.sqrt((4 * hm * hm - D * D) / (D * D))
+
+    def run():
+        fw = solve_ivp(rhs, (0, Z[-1]), [hm, s0], method=method, rtol=rtol, atol=rtol * 1e-2, dense_output=True)
+        bw = solve_ivp(rhs, (0, Z[0]), [hm, s0], method=method, rtol=rtol, atol=rtol * 1e-2, dense_output=True)
+        return np.where(Z >= 0, fw.sol(np.maximum(Z, 0))[0], bw.sol(np.minimum(Z, 0))[0])
+
+    return run
+
+
+def timed(run, number=None):
+    run()  # compile / warm
+    if number is None:
+        t = time.perf_counter()
+        run()
+        number = max(1, int(0.3 / max(time.perf_counter() - t, 1e-6)))
+    return min(timeit.repeat(run, number=number, repeat=3)) / number
+
+
+def main():
+    err, h1, h2, pb, T = reference()
+    model = ce.SlenderModel(ce.NeoHookean(), alpha=ALPHA)
+    rows = []
+    from capelastic.solvers import profiles as P
+
+    defaults = P.PANEL_FIRST, P.PANEL_GROWTH
+    for (first, growth) in (defaults, (1.0, 3.0)):
+        P.PANEL_FIRST, P.PANEL_GROWTH = first, growth  # panel grading at plateaus (default 0.25, x2)
+        for n, ng in [(8, 6), (10, 8), (12, 10), (16, 12), (24, 20)]:
+            run = ours(model, n, ng)
+            rows.append((f"capelastic n={n} gauss={ng} grade={first:g}x{growth:g}", timed(run), err(Z, run())))
+    P.PANEL_FIRST, P.PANEL_GROWTH = defaults
+    for method in ("DOP853", "LSODA"):
+        for rtol in (1e-6, 1e-8, 1e-10, 1e-12, 1e-13):
+            run = baseline(method, rtol, h1, h2, pb, T)
+            try:
+                rows.append((f"solve_ivp {method} rtol={rtol:g}", timed(run, number=1), err(Z, run())))
+            except Exception as exc:  # noqa: BLE001
+                rows.append((f"solve_ivp {method} rtol={rtol:g}", math.nan, f"failed: {exc}"))
+    print(f"COAS front, neo-Hookean, alpha = {ALPHA}; error = max |h - h_ref| over {len(Z)} points in z in [-3, 30]")
+    print(f"{'method':46s} {'time [ms]':>10s} {'max error':>12s}")
+    for name, t, e in rows:
+        es = f"{e:12.2e}" if isinstance(e, float) else e
+        print(f"{name:46s} {t * 1e3:10.3f} {es}")
+    # speed-up at equal error: cheapest baseline reaching each of our errors
+    print()
+    for name, t, e in rows[:len([r for r in rows if r[0].startswith('capelastic')])]:
+        better = [(tb, nb) for nb, tb, eb in rows if nb.startswith("solve_ivp") and isinstance(eb, float) and eb <= e]
+        if better:
+            tb, nb = min(better)
+            print(f"{name}: error {e:.1e}; fastest solve_ivp at that error: {nb} in {tb * 1e3:.1f} ms -> {tb / t:.0f}x")
+        else:
+            print(f"{name}: error {e:.1e}; no solve_ivp setting reaches it")
+
+
+if __name__ == "__main__":
+    main()
