@@ -568,3 +568,56 @@ def tension_pressure(H, HZ, HZZ, pb, par):
         T[i] = 2.0 * h / sq + E0(h, par) - pb * h * h
         Pz[i] = 1.0 / (h * sq) - HZZ[i] / (q * sq) + (P(h, par) - 1.0 / h)
     return T, Pz
+
+
+@nb.njit(cache=True)
+def assemble(kinds, prm, tt, dirs, n, pb, T, par, qd):
+    # Build every panel of a branch and chain z and V along it (z increasing with h); one compiled
+    # call instead of a Python loop over panels.
+    npan = kinds.shape[0]
+    z0 = np.empty(npan)
+    V0 = np.empty(npan)
+    hend = np.empty((npan, 2))
+    ch = np.empty((npan, n))
+    cz = np.empty((npan, n))
+    cZ = np.empty((npan, n + 1))
+    cV = np.empty((npan, n + 1))
+    err = 0.0
+    zrun = 0.0
+    Vrun = 0.0
+    bad = -1
+    for p in range(npan):
+        t0 = tt[p, 0]
+        t1 = tt[p, 1]
+        c_h, c_z, c_Z, c_V, ok, e = build_panel(kinds[p], prm[p], t0, t1, n, pb, T, par, qd, 0)
+        if not ok and bad < 0:
+            bad = p
+        ch[p] = c_h
+        cz[p] = c_z
+        cZ[p] = c_Z
+        cV[p] = c_V
+        Zt1 = eval_series(c_Z, n + 1, t0, t1, t1)
+        Vt1 = eval_series(c_V, n + 1, t0, t1, t1)
+        if dirs[p] > 0:
+            z0[p] = zrun
+            V0[p] = Vrun
+            zrun += Zt1
+            Vrun += Vt1
+        else:
+            z0[p] = zrun - Zt1
+            V0[p] = Vrun - Vt1
+            zrun = z0[p]
+            Vrun = V0[p]
+        k = kinds[p]
+        for j in range(2):
+            t = t0 if j == 0 else t1
+            if k == 3:
+                hend[p, j] = prm[p, 0] + prm[p, 1] * math.exp(t)
+            elif k == 2:
+                hend[p, j] = prm[p, 0] + prm[p, 1] * _v_to_y(t, prm[p, 2]) * eval_series(c_h, n, t0, t1, t)
+            elif k == 0:
+                hend[p, j] = t
+            else:
+                hend[p, j] = prm[p, 0] + prm[p, 1] * t * t
+        err = max(err, e)
+    return z0, V0, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad

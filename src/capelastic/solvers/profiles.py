@@ -144,46 +144,17 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
         specs += [(kd, prm, t0, t1, -1) for kd, prm, t0, t1 in reversed(cp)]
 
     npan = len(specs)
-    kinds = np.empty(npan, dtype=np.int64)
-    prm = np.zeros((npan, 4))
-    tt = np.empty((npan, 2))
-    z0 = np.empty(npan)
-    V0 = np.empty(npan)
-    hend = np.empty((npan, 2))
-    ch = np.empty((npan, n))
-    cz = np.empty((npan, n))
-    cZ = np.empty((npan, n + 1))
-    cV = np.empty((npan, n + 1))
-    err = 0.0
-    zrun = 0.0
-    Vrun = 0.0
-    for p, (kd, pr, t0, t1, d) in enumerate(specs):
-        pr = np.asarray(pr, dtype=np.float64)
-        c_h, c_z, c_Z, c_V, ok, e = k.build_panel(kd, pr, t0, t1, n, pbar, Tbar, par, qd, 0)
-        if not ok:
-            raise NoSolutionError(
-                f"(pbar={pbar!r}, Tbar={Tbar!r}): the profile leaves the physical range on [{t0:.6g}, {t1:.6g}] "
-                "(h'^2 < 0 or an overhang, D <= 0)"
-            )
-        kinds[p], prm[p], tt[p] = kd, pr, (t0, t1)
-        ch[p], cz[p], cZ[p], cV[p] = c_h, c_z, c_Z, c_V
-        Zt1 = k.eval_series(c_Z, n + 1, t0, t1, t1)
-        Vt1 = k.eval_series(c_V, n + 1, t0, t1, t1)
-        if d > 0:
-            z0[p], V0[p] = zrun, Vrun
-            zrun, Vrun = zrun + Zt1, Vrun + Vt1
-        else:
-            z0[p], V0[p] = zrun - Zt1, Vrun - Vt1
-            zrun, Vrun = z0[p], V0[p]
-        if kd == 3:
-            hend[p] = (pr[0] + pr[1] * math.exp(t0), pr[0] + pr[1] * math.exp(t1))
-        elif kd == 2:
-            hend[p] = [pr[0] + pr[1] * k._v_to_y(t, pr[2]) * k.eval_series(c_h, n, t0, t1, t) for t in (t0, t1)]
-        elif kd == 0:
-            hend[p] = (t0, t1)
-        elif kd == 1:
-            hend[p] = (pr[0] + pr[1] * t0 * t0, pr[0] + pr[1] * t1 * t1)
-        err = max(err, e)
+    kinds = np.array([sp_[0] for sp_ in specs], dtype=np.int64)
+    prm = np.array([sp_[1] for sp_ in specs], dtype=np.float64).reshape(npan, 4)
+    tt = np.array([(sp_[2], sp_[3]) for sp_ in specs], dtype=np.float64).reshape(npan, 2)
+    dirs = np.array([sp_[4] for sp_ in specs], dtype=np.int64)
+    z0, V0, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad = k.assemble(kinds, prm, tt, dirs, n, pbar, Tbar, par, qd)
+    if bad >= 0:
+        t0, t1 = tt[bad]
+        raise NoSolutionError(
+            f"(pbar={pbar!r}, Tbar={Tbar!r}): the profile leaves the physical range on [{t0:.6g}, {t1:.6g}] "
+            "(h'^2 < 0 or an overhang, D <= 0)"
+        )
     if lo.kind == "cluster":
         ext_lo[5] = z0[0]
     if hi.kind == "cluster":
