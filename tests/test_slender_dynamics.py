@@ -390,3 +390,19 @@ def test_cli_fastest_mode_and_evolve(capsys, tmp_path):
     d = json.loads(capsys.readouterr().out)
     assert d["status"] == "t_end" and d["t"] == 5.0 and out.exists()
     assert main(["evolve", "--alpha", "50", "--Oh", "-1", "--length", "16", "-o", str(out), "--json"]) == 2
+
+
+def test_example_fig1_quick(tmp_path, monkeypatch):
+    import runpy
+    from pathlib import Path
+
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "fig1.png"
+    monkeypatch.setattr("sys.argv", ["fig1_final_profiles.py", str(out), "--quick"])
+    g = runpy.run_path(str(Path(__file__).parents[1] / "examples" / "fig1_final_profiles.py"), run_name="not_main")
+    res = g["main"]()
+    assert out.exists()
+    # softer threads thin more: the string of alpha = 500 is thinner than that of alpha = 10
+    assert res[500.0].h_min < 0.5 * res[10.0].h_min
+    for r in res.values():
+        assert abs(r.volume[-1] - r.volume[0]) < 1e-11 * r.volume[0]
