@@ -352,6 +352,9 @@ def test_evolve_bad_input(nh50, tmp_path):
     with pytest.raises(CheckpointError, match="alpha"):
         ce.SlenderModel(ce.NeoHookean(), 40.0).evolve(Oh=1.0, length=10.0, n=16, restart=good, output=None,
                                                       t_end=2.0)
+    with pytest.raises(CheckpointError, match="material"):
+        ce.SlenderModel(ce.Gent(Jm=10.0), 50.0).evolve(Oh=1.0, length=10.0, n=16, restart=good, output=None,
+                                                       t_end=2.0)
     with pytest.raises(CheckpointError, match="n"):
         nh50.evolve(Oh=1.0, length=10.0, n=32, restart=good, output=None, t_end=2.0)
     with h5py.File(good, "a") as f:
@@ -406,3 +409,54 @@ def test_example_fig1_quick(tmp_path, monkeypatch):
     assert res[500.0].h_min < 0.5 * res[10.0].h_min
     for r in res.values():
         assert abs(r.volume[-1] - r.volume[0]) < 1e-11 * r.volume[0]
+
+
+def test_killed_run_resumes_exactly(tmp_path):
+    """SIGKILL between checkpoints (50 steps after the last one): the resumed run is bit-identical."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import textwrap
+
+    if not hasattr(signal, "SIGKILL"):
+        pytest.skip("needs SIGKILL")
+    path = tmp_path / "killed.h5"
+    kw = dict(Oh=1.0, length=16.0, n=48, mode=1, amplitude=0.01, t_end=120.0, checkpoint_every=50)
+    code = textwrap.dedent(f"""
+        import os, signal
+        import capelastic as ce
+        from capelastic.solvers import timestepping as TS
+        orig, calls = TS._write_checkpoint, [0]
+        def wrapped(*a, **k):
+            calls[0] += 1
+            if calls[0] == 3:
+                os.kill(os.getpid(), signal.SIGKILL)
+            return orig(*a, **k)
+        TS._write_checkpoint = wrapped
+        ce.SlenderModel(ce.NeoHookean(), 50.0).evolve(output={str(path)!r}, **{kw!r})
+    """)
+    p = subprocess.run([sys.executable, "-c", code], env=dict(os.environ), capture_output=True)
+    assert p.returncode == -signal.SIGKILL, p.stderr.decode()[-2000:]
+    m = ce.SlenderModel(ce.NeoHookean(), 50.0)
+    res = m.evolve(output=path, restart=path, **kw)
+    full = m.evolve(output=tmp_path / "full.h5", **kw)
+    assert np.array_equal(res.h, full.h) and np.array_equal(res.v, full.v)
+    assert np.array_equal(res.t, full.t) and np.array_equal(res.energy, full.energy)
+
+
+@pytest.mark.parametrize("material,alpha", [(ce.Gent(Jm=10.0), 30.0), (ce.MooneyRivlin(ratio=0.5), 40.0)])
+def test_other_materials_invariants_and_growth(material, alpha):
+    m = ce.SlenderModel(material, alpha, prestretch=1.2)
+    fm = m.fastest_mode(1.0)
+    r = m.evolve(Oh=1.0, length=fm.wavelength, n=48, mode=1, amplitude=1e-6, t_end=40.0, snapshot_dt=5.0,
+                 rtol=1e-9, atol=1e-15, steady_tol=1e-30, output=None)
+    hb2 = m.base_radius**2
+    assert r.volume[0] == pytest.approx(hb2 * fm.wavelength, rel=1e-14)
+    assert np.abs(r.volume - r.volume[0]).max() < 50 * EPS * r.volume[0] * math.sqrt(r.t.size)
+    E = r.energy
+    assert np.all(np.diff(E) <= 16 * EPS * np.abs(E).max())
+    amp = np.array([np.abs(np.mean(hh**2 * np.exp(-2j * np.pi * r.z / fm.wavelength))) for hh in r.snapshot_h])
+    sel = r.snapshot_t >= 25
+    rate = np.polyfit(r.snapshot_t[sel], np.log(amp[sel]), 1)[0]
+    assert rate == pytest.approx(fm.omega, rel=1e-3)

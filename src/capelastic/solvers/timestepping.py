@@ -338,8 +338,13 @@ def _read_checkpoint(path, model, Oh, disc):
                 raise CheckpointError(f"{path}: checkpoint has {k}={got!r}, this run has {k}={v!r}")
             if not isinstance(v, float) and str(got) != str(v):
                 raise CheckpointError(f"{path}: checkpoint has {k}={got!r}, this run has {k}={v!r}")
-        mat = f.attrs.get("material")
-        if mat != model.material.to_dict()["type"]:
+        try:
+            from ..results._hdf5 import read_material
+
+            mat = read_material(f)
+        except Exception as exc:  # unknown type, malformed parameters
+            raise CheckpointError(f"{path}: unreadable material record ({exc})") from None
+        if mat.to_dict() != model.material.to_dict():
             raise CheckpointError(f"{path}: checkpoint material {mat!r} differs from {model.material!r}")
         c = f["checkpoint"]
         yn = np.array(c["y"], dtype=float)
