@@ -1,0 +1,57 @@
+"""Start-up cost: wall time of CLI commands in a fresh process, with an empty and with a warm kernel
+cache, and which kernel modules each run compiled or loaded.
+
+Run:  .venv/bin/python benchmarks/bench_startup.py [--phase-map]
+
+`capelastic coexistence --alpha 102 --json` (goal: <= 2 s warm); with --phase-map also the main job
+`capelastic phase-map` end to end, cold and warm.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+EXE = [sys.executable, "-m", "capelastic", "-v"]
+
+
+def run(args, cache):
+    env = dict(os.environ, CAPELASTIC_CACHE_DIR=str(cache))
+    t = time.perf_counter()
+    p = subprocess.run(EXE + args, capture_output=True, text=True, env=env, cwd=cache)
+    dt = time.perf_counter() - t
+    if p.returncode:
+        raise RuntimeError(p.stderr)
+    lines = [ln.split("codegen: ", 1)[1] for ln in p.stderr.splitlines() if "capelastic.codegen" in ln]
+    return dt, lines
+
+
+def report(name, args, repeat_warm=3):
+    with tempfile.TemporaryDirectory() as d:
+        cache = Path(d)
+        cold, lines = run(args, cache)
+        print(f"{name}\n  empty cache: {cold:6.2f} s")
+        for ln in lines:
+            print(f"    {ln}")
+        warm = []
+        for _ in range(repeat_warm):
+            w, lines = run(args, cache)
+            warm.append(w)
+        print(f"  warm cache:  {min(warm):6.2f} s (min of {repeat_warm})")
+        for ln in lines:
+            print(f"    {ln}")
+
+
+def main():
+    report("capelastic coexistence --alpha 102 --json", ["coexistence", "--alpha", "102", "--json"], 5)
+    report("capelastic profile --alpha 102 (COAS front)", ["profile", "--alpha", "102", "-o", "front.h5"])
+    if "--phase-map" in sys.argv:
+        report("capelastic phase-map", ["phase-map", "-o", "pm.h5", "--plot", "pm.png"], 1)
+
+
+if __name__ == "__main__":
+    main()
