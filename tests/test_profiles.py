@@ -274,3 +274,11 @@ def test_statics_compile_nothing_for_dynamics(tmp_path):
     kinds, derived = out.strip().splitlines()
     assert kinds == "['slender-profile', 'slender-uniform']"
     assert "dynamics" not in derived and "eigen" not in derived
+
+
+def test_pbar_is_the_constant_and_callable_along_the_profile():
+    f = ce.SlenderModel(ce.NeoHookean(), alpha=102.0).coexistence_profile()
+    z = np.linspace(-3, 10, 50)
+    assert isinstance(f.pbar, float)
+    assert np.allclose(f.pbar(z), float(f.pbar), rtol=1e-11)
+    assert np.array_equal(f.pbar(z), f.pbar_of(z))

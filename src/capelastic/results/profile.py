@@ -26,6 +26,22 @@ _ARRAYS = ("kinds", "prm", "tt", "z0", "V0", "hend", "ch", "cz", "cZ", "cV", "ex
 _SCALARS = ("z_lo", "z_hi", "V_total", "h_m", "n", "n_gauss", "error_estimate", "pbar", "Tbar")
 
 
+class _Constant(float):
+    """A float that is also callable: ``prof.pbar`` is the constant, ``prof.pbar(z)`` the pressure
+    evaluated along the profile (which equals it to rounding)."""
+
+    def __new__(cls, value, fn):
+        obj = super().__new__(cls, value)
+        obj._fn = fn
+        return obj
+
+    def __call__(self, z):
+        return self._fn(z)
+
+    def __reduce__(self):
+        return (float, (float(self),))
+
+
 class Profile:
     """Equilibrium profile (see module docstring).  Built by the solvers, not by hand."""
 
@@ -49,8 +65,9 @@ class Profile:
 
     @property
     def pbar(self) -> float:
-        """Pressure constant (paper's convention, ``nd_P``)."""
-        return self.data["pbar"]
+        """Pressure constant (paper's convention, ``nd_P``); ``pbar(z)`` evaluates ``nd_P`` along the
+        profile (same as :meth:`pbar_of`)."""
+        return _Constant(self.data["pbar"], self.pbar_of)
 
     @property
     def Tbar(self) -> float:
@@ -95,7 +112,7 @@ class Profile:
         hi = self.data["hi"]
         if hi[0] == "cluster" and hi[2] == -math.inf:
             return 0.5
-        return (2.0 - self._k._F1(self.h_max, self.pbar, self.model.par)) / 4.0
+        return (2.0 - self._k._F1(self.h_max, self.data["pbar"], self.model.par)) / 4.0
 
     @property
     def volume(self) -> float:
@@ -118,7 +135,7 @@ class Profile:
         d = self.data
         zz = np.clip(np.asarray(zz, dtype=float), d["z_lo"], d["z_hi"])
         return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"],
-                                    d["ch"], d["cZ"], d["cz"], d["n"], d["ext_lo"], d["ext_hi"], self.pbar,
+                                    d["ch"], d["cZ"], d["cz"], d["n"], d["ext_lo"], d["ext_hi"], self.data["pbar"],
                                     self.model.par, self._qd)
 
     def _fold(self, z):
@@ -157,7 +174,7 @@ class Profile:
         d = self.data
         qd = self._qd
         return self._k.z_of_h(np.ascontiguousarray(np.asarray(hq, dtype=float).ravel()), d["kinds"], d["prm"],
-                              d["tt"], d["hend"], d["z0"], d["cZ"], d["n"], d["ext_lo"], d["ext_hi"], self.pbar,
+                              d["tt"], d["hend"], d["z0"], d["cZ"], d["n"], d["ext_lo"], d["ext_hi"], self.data["pbar"],
                               self.model.par, qd)
 
     def z_of(self, h, branch: str = "rising"):
@@ -181,13 +198,13 @@ class Profile:
     def T(self, z):
         """Tension evaluated from the profile itself, ``nd_T`` with h, h' of the profile (constant)."""
         H, HZ, HZZ = self._eval(z)
-        T, _ = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.pbar, self.model.par)
+        T, _ = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.data["pbar"], self.model.par)
         return T.reshape(np.shape(z))
 
     def pbar_of(self, z):
         """Pressure evaluated from the profile itself, ``nd_P`` with h, h', h'' (constant)."""
         H, HZ, HZZ = self._eval(z)
-        _, Pz = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.pbar, self.model.par)
+        _, Pz = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.data["pbar"], self.model.par)
         return Pz.reshape(np.shape(z))
 
     # ``pbar(z)`` in the issue's wording; pbar is also the constant, so offer both names
@@ -226,7 +243,7 @@ class Profile:
         return base + 14 * max(slopes + [1.0])
 
     def summary(self) -> dict:
-        out = {"kind": self.kind, "alpha": self.alpha, "pbar": self.pbar, "Tbar": self.Tbar, "h_min": self.h_min,
+        out = {"kind": self.kind, "alpha": self.alpha, "pbar": float(self.pbar), "Tbar": self.Tbar, "h_min": self.h_min,
                "h_max": self.h_max, "sphericity": self.sphericity, "error_estimate": self.error_estimate,
                "material": self.material.to_dict()}
         if self.kind == "periodic":
@@ -259,7 +276,7 @@ class Profile:
         d = self.data
         with h5py.File(path, "w") as f:
             params = {"alpha": self.alpha, "prestretch": self.model.prestretch, "profile_kind": self.kind,
-                      "pbar": self.pbar, "Tbar": self.Tbar, "h_min": self.h_min, "h_max": self.h_max,
+                      "pbar": float(self.pbar), "Tbar": self.Tbar, "h_min": self.h_min, "h_max": self.h_max,
                       "sphericity": self.sphericity, "error_estimate": self.error_estimate,
                       "ends": json.dumps({"lo": list(d["lo"]), "hi": list(d["hi"])})}
             if self.kind == "periodic":

@@ -140,7 +140,7 @@ def selected_state(model: SlenderModel, Oh: float, *, n: int = 24) -> SelectedSt
 
     def finish(prof, ell, regime):
         return SelectedState(alpha=model.alpha, Oh=float(Oh), wavelength=lam, q=fm.q, omega=fm.omega,
-                             pbar=prof.pbar, Tbar=prof.Tbar, h_min=prof.h_min, h_max=prof.h_max,
+                             pbar=float(prof.pbar), Tbar=prof.Tbar, h_min=prof.h_min, h_max=prof.h_max,
                              sphericity=prof.sphericity, log_eps=ell, regime=regime,
                              volume_error=prof.volume / Vt - 1, wavelength_error=prof.wavelength / lam - 1,
                              profile=prof)
