@@ -308,9 +308,11 @@ def _append(f, diag_rows, snaps):
 def _write_checkpoint(f, yn, ym1, yJ, tinfo, iinfo, extra):
     from ..results._hdf5 import write_dataset
 
-    if "checkpoint" in f:
-        del f["checkpoint"]
-    c = f.create_group("checkpoint")
+    # Write the new checkpoint beside the old one and swap names only when it is complete, so that
+    # a process killed at any moment leaves one complete checkpoint in the file.
+    if "checkpoint_new" in f:
+        del f["checkpoint_new"]
+    c = f.create_group("checkpoint_new")
     write_dataset(c, "y", yn, "mixed", "current state [h^2 at cells, v at faces]")
     write_dataset(c, "y_prev", ym1, "mixed", "previous accepted state (BDF2 history)")
     write_dataset(c, "y_jac", yJ, "mixed", "state of the reused Newton Jacobian")
@@ -321,6 +323,10 @@ def _write_checkpoint(f, yn, ym1, yJ, tinfo, iinfo, extra):
         c.attrs[k] = v
     c.attrs["complete"] = True
     f.flush()
+    if "checkpoint" in f:
+        del f["checkpoint"]
+    f.move("checkpoint_new", "checkpoint")
+    f.flush()
 
 
 def _read_checkpoint(path, model, Oh, disc):
@@ -328,7 +334,10 @@ def _read_checkpoint(path, model, Oh, disc):
 
     f = open_result(path, _FMT_KIND)
     try:
-        if "checkpoint" not in f or not f["checkpoint"].attrs.get("complete", False):
+        name = "checkpoint"
+        if name not in f and "checkpoint_new" in f:
+            name = "checkpoint_new"  # killed between deleting the old and renaming the new one
+        if name not in f or not f[name].attrs.get("complete", False):
             raise CheckpointError(f"{path}: holds no complete checkpoint")
         want = _model_params(model, Oh, disc)
         for k, v in want.items():
@@ -346,7 +355,7 @@ def _read_checkpoint(path, model, Oh, disc):
             raise CheckpointError(f"{path}: unreadable material record ({exc})") from None
         if mat.to_dict() != model.material.to_dict():
             raise CheckpointError(f"{path}: checkpoint material {mat!r} differs from {model.material!r}")
-        c = f["checkpoint"]
+        c = f[name]
         yn = np.array(c["y"], dtype=float)
         ym1 = np.array(c["y_prev"], dtype=float)
         yJ = np.array(c["y_jac"], dtype=float)
@@ -363,6 +372,11 @@ def _read_checkpoint(path, model, Oh, disc):
         diag = np.stack([np.array(f["diagnostics"][k]) for k in _DIAG_NAMES], axis=1)
         g = f["snapshots"]
         snaps = (np.array(g["t"]), np.array(g["h"]), np.array(g["v"]))
+        # a kill between appending output and swapping the checkpoint leaves rows beyond it
+        nd = int(np.searchsorted(diag[:, 0], tinfo[0], side="right"))
+        ns = int(np.searchsorted(snaps[0], tinfo[0], side="right"))
+        diag = diag[:nd]
+        snaps = tuple(a[:ns] for a in snaps)
     except KeyError as exc:
         raise CheckpointError(f"{path}: corrupt checkpoint file (missing {exc})") from None
     finally:
@@ -486,6 +500,11 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
             import h5py
 
             f = h5py.File(output, "a")
+            for name in _DIAG_NAMES:
+                f["diagnostics"][name].resize((prior_diag.shape[0],))
+            for name in ("t", "h", "v"):
+                ds = f["snapshots"][name]
+                ds.resize((prior_snaps[0].shape[0],) + ds.shape[1:])
         else:
             f = _create_file(output, model, Oh, disc, settings)
             if restart is not None:
