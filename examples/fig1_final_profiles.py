@@ -1,12 +1,17 @@
-"""Final (stationary) profiles of the slender dynamics in the set-up of the paper's Fig. 1.
+"""Final profiles of the slender dynamics in the set-up of the paper's Fig. 1.
 
 Reproduces, within the slender model, Fig. 1 of Pandey et al. ("Typical stationary states"): a
 neo-Hookean thread on z in [0, L], L = 100, symmetric about z = 0, h = 1 and no slip at z = L,
-Oh = 1, started from a uniform cylinder with a small (1%) random perturbation, time-stepped to
-steady state for alpha = 10 ... 500.  The thread thins and the bulges become beads as alpha grows.
+Oh = 1, started from a uniform cylinder with a small (1%) random perturbation, for alpha = 10 ...
+500.  The thread thins and the bulges become beads as alpha grows.
 
-Run time: about 1-2 minutes per alpha at the default n = 1000 (2 cores); ``--quick`` (L = 20,
-n = 200, two alphas) takes a few seconds and is what the tests use.
+Two stages per alpha, the second a restart from the first one's checkpoint: (1) to t = 400, when
+the instability has saturated into a pattern of 7-9 bulges like the paper's Fig. 1 (filled);
+(2) on to a true steady state (max|v| < 1e-8, outline).  In the slender model the bulges keep
+draining into each other on a slow time scale (t ~ 1e4-1e5) until one bead is left.
+
+Run time: about 50 s in all at the default n = 1000 (2 cores; alpha = 500 alone ~20 s);
+``--quick`` (L = 20, n = 200, two alphas) takes a few seconds and is what the tests use.
 
 Usage:  python examples/fig1_final_profiles.py [out.png] [--quick]
 """
@@ -28,22 +33,32 @@ LENGTH = 20.0 if QUICK else 100.0
 N = 200 if QUICK else 1000
 ALPHAS = [10.0, 500.0] if QUICK else [10.0, 20.0, 50.0, 100.0, 500.0]
 SEED = 1
+T_PATTERN = 100.0 if QUICK else 400.0
+T_FINAL = 2e3 if QUICK else float("inf")
 
 # --------------------------------------------------------------------------- Material
 material = ce.NeoHookean()
 
 
 def main():
-    results = {}
-    for alpha in ALPHAS:
-        # ------------------------------------------------------------------- Model
-        model = ce.SlenderModel(material, alpha)
-        # ------------------------------------------------------------------- Solve
-        r = model.evolve(Oh=OH, length=LENGTH, n=N, boundary="paper", amplitude=0.01, seed=SEED, output=None,
-                         t_end=2e3 if QUICK else np.inf)
-        results[alpha] = r
-        print(f"alpha={alpha:6g}: {r.status} at t={r.t[-1]:.0f}, h_min={r.h_min:.4f}, h_max={r.h_max:.4f}, "
-              f"{r.stats['accepted']} steps, {r.stats['wall_s']:.1f} s")
+    import tempfile
+    from pathlib import Path
+
+    results, patterns = {}, {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for alpha in ALPHAS:
+            # --------------------------------------------------------------- Model
+            model = ce.SlenderModel(material, alpha)
+            # --------------------------------------------------------------- Solve
+            path = Path(tmp) / f"alpha{alpha:g}.h5"
+            kw = dict(Oh=OH, length=LENGTH, n=N, boundary="paper", amplitude=0.01, seed=SEED, output=path)
+            patterns[alpha] = model.evolve(t_end=T_PATTERN, **kw)
+            r = model.evolve(t_end=T_FINAL, restart=path, **kw)  # continues from the checkpoint
+            results[alpha] = r
+            print(f"alpha={alpha:6g}: pattern at t={T_PATTERN:g}: h_min={patterns[alpha].h_min:.4f}, "
+                  f"h_max={patterns[alpha].h_max:.4f}; {r.status} at t={r.t[-1]:.0f}: h_min={r.h_min:.4f}, "
+                  f"h_max={r.h_max:.4f}; {r.stats['accepted']} steps, "
+                  f"{patterns[alpha].stats['wall_s'] + r.stats['wall_s']:.1f} s")
     # ----------------------------------------------------------------------- Plot
     import matplotlib
 
@@ -52,15 +67,18 @@ def main():
 
     fig, axes = plt.subplots(len(ALPHAS), 1, figsize=(8, 1.3 * len(ALPHAS) + 0.6), sharex=True)
     for ax, alpha in zip(np.atleast_1d(axes), ALPHAS):
-        r = results[alpha]
+        p, r = patterns[alpha], results[alpha]
         z = np.concatenate([-r.z[::-1], r.z])  # mirror: the paper's symmetric domain -L..L
+        hp = np.concatenate([p.h[::-1], p.h])
         hh = np.concatenate([r.h[::-1], r.h])
-        ax.fill_between(z, -hh, hh, color="tab:orange", lw=0)
+        ax.fill_between(z, -hp, hp, color="tab:orange", lw=0, label=f"t = {T_PATTERN:g}")
+        ax.plot(z, hh, "k-", z, -hh, "k-", lw=0.6, label="steady state")
         ax.set_aspect("equal")
         ax.set_ylabel(f"α={alpha:g}")
         ax.set_yticks([])
     np.atleast_1d(axes)[-1].set_xlabel("z / h0")
-    fig.suptitle(f"slender dynamics, final states (Oh={OH:g}, L={LENGTH:g})")
+    np.atleast_1d(axes)[0].legend(loc="upper right", fontsize=7, ncol=2)
+    fig.suptitle(f"slender dynamics (Oh={OH:g}, L={LENGTH:g}): pattern at t={T_PATTERN:g} and steady state")
     fig.tight_layout()
     fig.savefig(OUT, dpi=120)
     print(f"wrote {OUT}")
