@@ -10,7 +10,8 @@ the instability has saturated into a pattern of 7-9 bulges like the paper's Fig.
 (2) on to a true steady state (max|v| < 1e-8, outline).  In the slender model the bulges keep
 draining into each other on a slow time scale (t ~ 1e4-1e5) until one bead is left.
 
-Run time: about 50 s in all at the default n = 1000 (2 cores; alpha = 500 alone ~20 s);
+Run time: about 30 s in all at the default n = 1000 (2 cores; alpha = 500 alone ~12 s), plus
+~10 s of numba compilation on the first run;
 ``--quick`` (L = 20, n = 200, two alphas) takes a few seconds and is what the tests use.
 
 Usage:  python examples/fig1_final_profiles.py [out.png] [--quick]
@@ -72,7 +73,8 @@ def main():
         hp = np.concatenate([p.h[::-1], p.h])
         hh = np.concatenate([r.h[::-1], r.h])
         ax.fill_between(z, -hp, hp, color="tab:orange", lw=0, label=f"t = {T_PATTERN:g}")
-        ax.plot(z, hh, "k-", z, -hh, "k-", lw=0.6, label="steady state")
+        ax.plot(z, hh, "k-", lw=0.6, label="steady state")
+        ax.plot(z, -hh, "k-", lw=0.6)
         ax.set_aspect("equal")
         ax.set_ylabel(f"α={alpha:g}")
         ax.set_yticks([])
