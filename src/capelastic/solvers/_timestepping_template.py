@@ -249,52 +249,54 @@ def ce_diagnostics(y, N, nv, bc, dz, Oh, hB, par, out):
 # ------------------------------------------------------------------ banded LU (no pivoting)
 @nb.njit(cache=True)
 def ce_band_assemble(rows, cols, vals, nnz, pos, kl, ku, scale, diag, ab):
-    """ab (LAPACK band layout, ab[ku + i - j, j]) = diag I + scale * J in the permuted order."""
-    n = ab.shape[1]
-    for a in range(ab.shape[0]):
-        for b in range(n):
-            ab[a, b] = 0.0
+    """ab (transposed band layout ab[j, ku + i - j]: columns contiguous) = diag I + scale J, permuted."""
+    n = ab.shape[0]
     for b in range(n):
-        ab[ku, b] = diag
+        for a in range(ab.shape[1]):
+            ab[b, a] = 0.0
+    for b in range(n):
+        ab[b, ku] = diag
     for k in range(nnz):
         i = pos[rows[k]]
         j = pos[cols[k]]
-        ab[ku + i - j, j] += scale * vals[k]
+        ab[j, ku + i - j] += scale * vals[k]
 
 
 @nb.njit(cache=True)
 def ce_band_lu(ab, kl, ku):
     # Gaussian elimination without pivoting: the BDF matrix a0/dt I - J is dominated by its
     # diagonal blocks (viscous, 1/dt); a tiny pivot returns False and the step is retried smaller.
-    n = ab.shape[1]
+    n = ab.shape[0]
     for kk in range(n):
-        piv = ab[ku, kk]
+        piv = ab[kk, ku]
         if not (abs(piv) > 1e-300) or not math.isfinite(piv):
             return False
         imax = min(n - 1, kk + kl)
         jmax = min(n - 1, kk + ku)
         for i in range(kk + 1, imax + 1):
-            lik = ab[ku + i - kk, kk] / piv
-            ab[ku + i - kk, kk] = lik
+            lik = ab[kk, ku + i - kk] / piv
+            ab[kk, ku + i - kk] = lik
             if lik != 0.0:
                 for jj in range(kk + 1, jmax + 1):
-                    ab[ku + i - jj, jj] -= lik * ab[ku + kk - jj, jj]
+                    ab[jj, ku + i - jj] -= lik * ab[jj, ku + kk - jj]
     return True
 
 
 @nb.njit(cache=True)
 def ce_band_solve(ab, kl, ku, b):
-    n = ab.shape[1]
-    for i in range(n):
-        s = b[i]
-        for kk in range(max(0, i - kl), i):
-            s -= ab[ku + i - kk, kk] * b[kk]
-        b[i] = s
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for jj in range(i + 1, min(n - 1, i + ku) + 1):
-            s -= ab[ku + i - jj, jj] * b[jj]
-        b[i] = s / ab[ku, i]
+    # column-oriented substitutions: the updates of one column are independent (no FMA chain)
+    n = ab.shape[0]
+    for kk in range(n):
+        bk = b[kk]
+        if bk != 0.0:
+            for i in range(kk + 1, min(n - 1, kk + kl) + 1):
+                b[i] -= ab[kk, ku + i - kk] * bk
+    for jj in range(n - 1, -1, -1):
+        bj = b[jj] / ab[jj, ku]
+        b[jj] = bj
+        if bj != 0.0:
+            for i in range(max(0, jj - ku), jj):
+                b[i] -= ab[jj, ku + i - jj] * bj
 
 
 @nb.njit(cache=True)
@@ -338,7 +340,7 @@ def ce_bdf2(yn, ym1, yJ, tinfo, iinfo, N, nv, bc, dz, Oh, hB, par, pos, kl, ku,
     time passed, -1 step size underflow.
     """
     n = N + nv
-    ab = np.zeros((kl + ku + 1, n))
+    ab = np.zeros((n, kl + ku + 1))
     m_ = 5 * N + 14 * nv + 8
     rows = np.zeros(m_, dtype=np.int64)
     cols = np.zeros(m_, dtype=np.int64)
