@@ -424,7 +424,8 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     t_end : float
         Stop time.
     steady_tol : float
-        Stop when max|v| and max|dv/dt| fall below it (steady state).
+        Stop when max|v| and max|dv/dt| fall below it (steady state).  A nearly uniform unstable
+        cylinder (tiny amplitude, v = 0) also passes this test: use a smaller steady_tol or t_end.
     wall_time : float, optional
         Stop (with a checkpoint) after this many seconds of wall-clock time.
     max_steps : int, optional
