@@ -1,0 +1,91 @@
+"""Phase map of the elastic Rayleigh-Plateau instability: the paper's Fig. 3 (slender model).
+
+Reproduces Fig. 3 of Pandey et al. for a neo-Hookean thread at Oh = 1, computed with
+:func:`capelastic.phase_map.phase_map` and drawn with ``PhaseMap.plot()``:
+
+* blue dashed: COAS string h1 and cylinder h2 (``eq_P``, ``eq_T``), open circle at the critical
+  point alpha_c = sqrt(32), h_c = 2^(-1/6);
+* grey: the BOAS region (solitary beads with sphericity > 0.6);
+* orange: the dynamically selected string h_min and bead h_max (period 2 pi/q*, the cylinder's
+  volume), orange circles at the onset alpha = 6 (the COAS pair there);
+* black dashed: the large-alpha bead radius ``bead_asymp``;
+* green squares: final states of slender time-stepped runs at alpha = 10, 50, 200 (the paper's
+  squares are 3-D runs; these are the slender model's own).
+
+Run time: about 8 s with the kernel cache warm (40 points per curve plus three time-stepped
+runs), about 40 s on a cold cache (the profile, selection and time-stepping modules compile).
+``--quick``: 8 points per curve, no time-stepped runs, under 2 s warm.
+
+Usage:  python examples/fig3_phase_map.py [out.png] [--quick]
+Import: ``main(out=None, quick=False) -> dict``.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+import capelastic as ce
+from capelastic.phase_map import phase_map
+
+# --------------------------------------------------------------------------- Parameters
+OH = 1.0
+ALPHA_RANGE = (None, 1000.0)  # None: start at the critical point
+N_ALPHA, QUICK_N_ALPHA = 40, 8
+DYNAMICS_ALPHA = (10.0, 50.0, 200.0)
+DEFAULT_OUT = "fig3_phase_map.png"
+
+# --------------------------------------------------------------------------- Material
+material = ce.NeoHookean()
+
+
+def main(out=None, quick=False) -> dict:
+    """Compute and plot the phase map; return its headline numbers.
+
+    Returns
+    -------
+    dict
+        ``alpha_c``, ``h_c``, ``onset`` (alpha), ``onset_pair`` (COAS h1, h2 at the onset),
+        ``bead_asymptote``, ``Oh``, the curves ``coas_alpha/coas_h1/coas_h2``,
+        ``sel_alpha/sel_h_min/sel_h_max/sel_wavelength``, ``boas_alpha/boas_R_lo/boas_R_hi``,
+        ``dyn_alpha/dyn_h_min/dyn_h_max``, and ``phase_map`` (the :class:`PhaseMap`).
+    """
+    out = DEFAULT_OUT if out is None else out
+    # ----------------------------------------------------------------------- Model / Solve
+    # phase_map builds one SlenderModel per alpha; the selected states go through the sweep API
+    pm = phase_map(material, Oh=OH, alpha_range=ALPHA_RANGE, n_alpha=QUICK_N_ALPHA if quick else N_ALPHA,
+                   dynamics_alpha=() if quick else DYNAMICS_ALPHA, n_jobs=1)
+    cp = pm.critical_point
+    print(f"critical point: alpha_c = {cp.alpha_c:.10g} (sqrt(32) = {np.sqrt(32):.10g}), h_c = {cp.h_c:.10g}")
+    print(f"onset alpha = {pm.onset:.10g}: COAS pair h1 = {pm.onset_pair[0]:.6f}, h2 = {pm.onset_pair[1]:.6f}")
+    print(f"selected at alpha = {pm.sel_alpha[-1]:g}: h_min = {pm.sel_h_min[-1]:.6f}, h_max = {pm.sel_h_max[-1]:.6f}, "
+          f"wavelength = {pm.sel_wavelength[-1]:.6f}; bead asymptote = {pm.bead_asymptote:.6f}")
+    for a, lo, hi in zip(pm.dyn_alpha, pm.dyn_h_min, pm.dyn_h_max):
+        print(f"time-stepped alpha = {a:g}: string {lo:.4f}, bead {hi:.4f}")
+    print(f"phase map computed in {pm.seconds:.1f} s")
+
+    # ----------------------------------------------------------------------- Plot
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = pm.plot()
+    ax.set_title(f"Phase map, neo-Hookean, Oh = {OH:g} (slender model)")
+    fig.set_size_inches(8.6, 4.8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))  # keep the curves clear
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    print(f"wrote {out}")
+    names = ("coas_alpha", "coas_h1", "coas_h2", "sel_alpha", "sel_h_min", "sel_h_max", "sel_wavelength",
+             "boas_alpha", "boas_R_lo", "boas_R_hi", "dyn_alpha", "dyn_h_min", "dyn_h_max")
+    return {"alpha_c": cp.alpha_c, "h_c": cp.h_c, "onset": pm.onset, "onset_pair": tuple(pm.onset_pair),
+            "bead_asymptote": pm.bead_asymptote, "Oh": pm.Oh, **{k: np.asarray(getattr(pm, k)) for k in names},
+            "phase_map": pm}
+
+
+if __name__ == "__main__":
+    _args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    main(_args[0] if _args else None, quick="--quick" in sys.argv)
