@@ -23,7 +23,10 @@ from .solvers.coexistence import coexistence, critical_point, spinodal_radii
 # Heavier parts load on first use (PEP 562): a statics run or `capelastic coexistence` does not pay
 # for the dynamics, eigen or sweep modules at start-up.
 _LAZY = {
-    "onset": "solvers.dispersion",
+    "onset": "solvers.dispersion", "growth_rate": "solvers.dispersion", "fastest_mode": "solvers.dispersion",
+    "linear_spectrum": "solvers.dispersion", "FastestMode": "solvers.dispersion",
+    "evolve": "solvers.timestepping", "read_evolution": "solvers.timestepping",
+    "EvolutionResult": "results.evolution",
     "SelectedState": "solvers.selection", "bead_asymptote": "solvers.selection",
     "selection_radius": "solvers.selection",
     "AxisymmetricModel": "models._axisymmetric",
@@ -59,6 +62,7 @@ __all__ = [
     "SlenderModel",
     # solvers and results
     "coexistence", "critical_point", "spinodal_radii", "onset", "bead_asymptote", "selection_radius",
+    "growth_rate", "fastest_mode", "linear_spectrum", "FastestMode", "evolve", "read_evolution", "EvolutionResult",
     "CoexistenceResult", "CriticalPoint", "Profile", "SelectedState",
     # full axisymmetric linear stability
     "AxisymmetricModel", "exact_growth_rate", "exact_fastest_mode", "exact_cutoff", "marginal_alpha_exact",

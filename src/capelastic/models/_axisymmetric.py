@@ -53,6 +53,7 @@ import numpy as np
 import sympy as sp
 
 from .. import codegen
+from ..validation import check_alpha, check_Oh  # noqa: F401  (check_Oh re-exported)
 from ..errors import MaterialError
 from ..materials import Material, axisymmetric_gradient, stresses
 from ..spectral import RadialGrid, radial_grid
@@ -75,24 +76,7 @@ _IDENTITY_F = (1.0, 0.0, 0.0, 1.0, 1.0)
 
 def check_alpha_axisym(alpha) -> float:
     """alpha = gamma/(mu h0) in (0, inf]; inf is the liquid."""
-    try:
-        a = float(alpha)
-    except (TypeError, ValueError):
-        raise ValueError(f"alpha={alpha!r} must be a real number, 0 < alpha <= inf") from None
-    if math.isnan(a) or a <= 0:
-        raise ValueError(f"alpha={alpha!r} is outside the admissible range 0 < alpha <= inf")
-    return a
-
-
-def check_Oh(Oh) -> float:
-    """Ohnesorge number in [0, inf)."""
-    try:
-        o = float(Oh)
-    except (TypeError, ValueError):
-        raise ValueError(f"Oh={Oh!r} must be a real number, 0 <= Oh < inf") from None
-    if not (math.isfinite(o) and o >= 0):
-        raise ValueError(f"Oh={Oh!r} is outside the admissible range 0 <= Oh < inf")
-    return o
+    return check_alpha(alpha, allow_inf=True)
 
 
 def check_q(q) -> np.ndarray:

@@ -30,6 +30,7 @@ from .. import codegen
 from ..energies import ElasticEnergy, Energy, SurfaceEnergy, TotalEnergy
 from ..errors import AdmissibilityError, NoSolutionError
 from ..materials import Material
+from ..validation import check_alpha
 
 h, hp, hpp = sp.symbols("h hp hpp", real=True)
 alpha_s_ = sp.Symbol("alpha", positive=True)
@@ -37,18 +38,6 @@ pbar_, T_ = sp.symbols("pbar T", real=True)
 
 #: Bounds of the radius range explored by scans (outside: no thread of interest).
 H_MIN, H_MAX = 1e-6, 1e6
-
-
-def check_alpha(alpha, *, allow_inf: bool = False) -> float:
-    """Validate the elastocapillary number alpha = gamma / (mu h0)."""
-    try:
-        a = float(alpha)
-    except (TypeError, ValueError):
-        raise ValueError(f"alpha={alpha!r} must be a real number, 0 < alpha < inf") from None
-    if math.isnan(a) or a <= 0 or (math.isinf(a) and not allow_inf):
-        rng = "0 < alpha <= inf" if allow_inf else "0 < alpha < inf"
-        raise ValueError(f"alpha={alpha!r} is outside the admissible range {rng}")
-    return a
 
 
 class SlenderModel:

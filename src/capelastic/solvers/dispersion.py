@@ -40,20 +40,10 @@ import numpy as np
 import sympy as sp
 
 from ..errors import NoSolutionError
+from ..validation import check_Oh
 
 __all__ = ["growth_rate", "fastest_mode", "onset", "linear_spectrum", "dispersion_expr", "FastestMode",
            "LinearSpectrum", "check_Oh"]
-
-
-def check_Oh(Oh) -> float:
-    """Validate the Ohnesorge number ``0 <= Oh < inf``."""
-    try:
-        o = float(Oh)
-    except (TypeError, ValueError):
-        raise ValueError(f"Oh={Oh!r} must be a real number, 0 <= Oh < inf") from None
-    if not (math.isfinite(o) and o >= 0):
-        raise ValueError(f"Oh={Oh!r} is outside the admissible range 0 <= Oh < inf")
-    return o
 
 
 def _K(model) -> float:

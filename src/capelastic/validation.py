@@ -1,0 +1,32 @@
+"""Validation of the dimensionless groups shared by every model and solver.
+
+Each check returns the value as a float or raises ValueError naming the parameter, its value and the
+admissible range.
+"""
+
+from __future__ import annotations
+
+import math
+
+
+def check_alpha(alpha, *, allow_inf: bool = False) -> float:
+    """Elastocapillary number alpha = gamma/(mu h0): 0 < alpha < inf (or <= inf: the liquid)."""
+    rng = "0 < alpha <= inf" if allow_inf else "0 < alpha < inf"
+    try:
+        a = float(alpha)
+    except (TypeError, ValueError):
+        raise ValueError(f"alpha={alpha!r} must be a real number, {rng}") from None
+    if math.isnan(a) or a <= 0 or (math.isinf(a) and not allow_inf):
+        raise ValueError(f"alpha={alpha!r} is outside the admissible range {rng}")
+    return a
+
+
+def check_Oh(Oh) -> float:
+    """Ohnesorge number Oh = eta/sqrt(rho gamma h0): 0 <= Oh < inf."""
+    try:
+        o = float(Oh)
+    except (TypeError, ValueError):
+        raise ValueError(f"Oh={Oh!r} must be a real number, 0 <= Oh < inf") from None
+    if not (math.isfinite(o) and o >= 0):
+        raise ValueError(f"Oh={Oh!r} is outside the admissible range 0 <= Oh < inf")
+    return o
