@@ -48,11 +48,13 @@ def test_coexistence_satisfies_both_equalities(alpha):
     assert r.pbar == pytest.approx(nh_P(r.h1, alpha), rel=1e-14)
     assert r.Tbar == pytest.approx(nh_T(r.h1, alpha), rel=1e-14)
     # Maxwell equal-area: int_{h1}^{h2} h^2 dP = 0 (independent route: quadrature of dT = -h^2 dP)
-    from scipy.integrate import quad
-
     dP = lambda h: -1 / h**2 + (4 * h + 2 / h**5) / alpha  # noqa: E731
-    area, _ = quad(lambda h: h**2 * dP(h), r.h1, r.h2, epsabs=1e-14, epsrel=1e-13, limit=200)
-    assert abs(area) < 1e-10 * (r.h2 - r.h1)
+    x, w = np.polynomial.legendre.leggauss(64)
+    edges = np.geomspace(r.h1, r.h2, 9)  # the integrand is smooth: composite Gauss-Legendre
+    area = sum(0.5 * (b - a) * np.sum(w * (lambda h: h**2 * dP(h))(0.5 * (a + b) + 0.5 * (b - a) * x))
+               for a, b in zip(edges[:-1], edges[1:]))
+    scale = r.h2**2 * abs(nh_P(r.h2, alpha)) + r.h1**2 * abs(nh_P(r.h1, alpha))
+    assert abs(area) < 1e-12 * scale
 
 
 def test_large_alpha_asymptotics_la_asmp_at_rate_two_thirds():

@@ -110,7 +110,7 @@ def _random_pair(m, u, v):
     return pb, T_lo + (T_hi - T_lo) * (0.02 + 0.96 * v)
 
 
-@given(alpha=st.floats(6.5, 1e4), u=st.floats(0, 1), v=st.floats(0, 1),
+@given(alpha=st.floats(6.0, 1e4), u=st.floats(0, 1), v=st.floats(0, 1),
        law=st.sampled_from(["nh", "gent", "mr"]), par=st.floats(0, 1))
 @settings(max_examples=25)
 def test_hypothesis_periodic_profiles_conserve_T_and_pbar(alpha, u, v, law, par):
