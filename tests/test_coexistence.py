@@ -186,3 +186,12 @@ def test_user_material_runs_through_coexistence_and_derivations_are_symbolic():
     assert r.h1 < r.h2
     # the pressure equation was derived for the user law (not hard-coded): it contains c2
     assert sp.Symbol("c2", real=True) in m.pressure_expr.free_symbols
+
+
+def test_model_from_composed_energy_equals_the_shorthand():
+    mat = ce.MooneyRivlin(ratio=0.3)
+    a = ce.SlenderModel(ce.SurfaceEnergy() + ce.ElasticEnergy(mat), alpha=40.0).coexistence()
+    b = ce.SlenderModel(mat, alpha=40.0).coexistence()
+    assert (a.h1, a.h2, a.pbar, a.Tbar) == (b.h1, b.h2, b.pbar, b.Tbar)
+    with pytest.raises(ValueError, match="ElasticEnergy"):
+        ce.SlenderModel(ce.SurfaceEnergy() + ce.ElasticEnergy(mat) + ce.ElasticEnergy(mat), alpha=40.0)

@@ -187,6 +187,8 @@ def kernel_module(kind: str, key_parts: Sequence[str], build: Callable[[], tuple
         kernels, par_symbols, templates = build()
         src = HEADER.format(kind=kind, key="|".join(key_parts), params=[s.name for s in par_symbols])
         src += render_kernels(kernels, par_symbols) + "\n\n\n" + "\n\n".join(templates) + "\n"
+        if templates:
+            src += "\n_ce_templates = True\n"
         fd, tmp = tempfile.mkstemp(dir=cdir, suffix=".tmp")
         with os.fdopen(fd, "w") as f:
             f.write(src)
@@ -212,7 +214,9 @@ def kernel_module(kind: str, key_parts: Sequence[str], build: Callable[[], tuple
     EVENTS.append({"module": modname, "kind": kind, "action": action, "generate_s": t1 - t0,
                    "load_s": t2 - t1, "path": str(path), "cache_hits": hits, "cache_misses": misses})
     if action == "compiled":
-        log.info("kernel module %s %s: generated in %.2f s, compiled in %.2f s", kind, modname, t1 - t0, t2 - t1)
+        lazy = " (template functions compile on their first call)" if "_ce_templates" in vars(mod) else ""
+        log.info("kernel module %s %s: generated in %.2f s, compiled in %.2f s%s", kind, modname, t1 - t0, t2 - t1,
+                 lazy)
     else:
         log.info("kernel module %s %s loaded from cache in %.2f s", kind, modname, t2 - t1)
     _LOADED[modname] = mod

@@ -69,6 +69,14 @@ def critical_point(material_or_model, **kw) -> CriticalPoint:
         ``alpha_c``, ``h_c`` and the pressure ``pbar`` and tension ``Tbar`` of the cylinder there.
     """
     model = material_or_model if isinstance(material_or_model, SlenderModel) else SlenderModel(material_or_model, alpha=10.0)
+    cache = model.__dict__.setdefault("_scan", {})
+    if "critical_point" in cache:  # alpha-independent: one scan per model
+        return cache["critical_point"]
+    cache["critical_point"] = _critical_point(model)
+    return cache["critical_point"]
+
+
+def _critical_point(model: SlenderModel) -> CriticalPoint:
     k = model.kernels("uniform")
     par = model.par
     lo, hi = _scan_range(model)
@@ -115,6 +123,13 @@ def coexistence(model: SlenderModel) -> CoexistenceResult:
     NoSolutionError
         If alpha is at or below the critical point alpha_c (message gives alpha_c).
     """
+    cache = model.__dict__.setdefault("_scan", {})
+    if "coexistence" not in cache:  # solvers built on it (profiles, selection) ask repeatedly
+        cache["coexistence"] = _coexistence(model)
+    return cache["coexistence"]
+
+
+def _coexistence(model: SlenderModel) -> CoexistenceResult:
     k = model.kernels("uniform")
     par = model.par
     hs1, hs2 = spinodal_radii(model)

@@ -209,16 +209,6 @@ def selected_state(model: SlenderModel, Oh: float, *, n: int = 24) -> SelectedSt
         return finish(prof, float(ell), "bead")
 
     # ---- regime "newton": moderate eps, full quadrature in (pbar, ell)
-    def residual(x):
-        pb_, ell_ = x
-        k_, c_lo_, hm_, c_hi_ = _states(model, pb_)
-        T_ = float(model.uniform_tension(c_lo_)) + math.exp(ell_)
-        hi_ = _upper_end(model, k, pb_, T_, hm_, c_hi_)
-        if hi_ is None:
-            raise NoSolutionError("no upper turning point")
-        prof_ = periodic_from_clusters(model, pb_, T_, End("cluster", c_lo_, ell_), hi_, n=n)
-        return np.array([prof_.wavelength / lam - 1, prof_.volume / Vt - 1]), prof_
-
     def state(x):
         pb_, ell_ = x
         k_, c_lo_, hm_, c_hi_ = _states(model, pb_)
