@@ -134,7 +134,9 @@ class Profile:
     def _rising(self, zz):
         d = self.data
         zz = np.clip(np.asarray(zz, dtype=float), d["z_lo"], d["z_hi"])
-        return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"],
+        # lower z of each panel (the value of an integrated series at t1 is the sum of its coefficients)
+        zlo = np.minimum(d["z0"], d["z0"] + d["cZ"].sum(axis=1))
+        return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"], zlo,
                                     d["ch"], d["cZ"], d["cz"], d["n"], d["ext_lo"], d["ext_hi"], self.data["pbar"],
                                     self.model.par, self._qd)
 

@@ -405,58 +405,56 @@ def solve_t(cZ, n, t0, t1, z0, z, cz):
 
 
 @nb.njit(cache=True)
-def eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z, pb, par, qd):
-    # h(z) on the panels (z inside the covered range), with h', h'' from the series.
+def eval_h(kinds, prm, tt, z0, zlo, ch, cZ, cz, n, z, pb, par, qd):
+    # h(z) on the panels (z inside the covered range), with h', h'' from the series.  The panels
+    # tile the branch in increasing z: zlo[p] is the lower z of panel p (binary search).
     npan = kinds.shape[0]
-    for p in range(npan):
-        za = z0[p]
-        zb = z0[p] + eval_series(cZ[p], n + 1, tt[p, 0], tt[p, 1], tt[p, 1])
-        if min(za, zb) <= z <= max(za, zb) or p == npan - 1:
-            t = solve_t(cZ[p], n, tt[p, 0], tt[p, 1], z0[p], z, cz[p])
-            h, ht, htt = eval_series_d(ch[p], n, tt[p, 0], tt[p, 1], t)
-            zt, ztt, _ = eval_series_d(cz[p], n, tt[p, 0], tt[p, 1], t)
-            if kinds[p] == 0:
-                h = t
-                ht = 1.0
-                htt = 0.0
-            elif kinds[p] == 1:
-                h = prm[p, 0] + prm[p, 1] * t * t
-                ht = 2.0 * prm[p, 1] * t
-                htt = 2.0 * prm[p, 1]
-            elif kinds[p] == 3:
-                x = math.exp(t)
-                h = prm[p, 0] + prm[p, 1] * x
-                ht = prm[p, 1] * x
-                htt = ht
-            else:
-                # cluster panel: the series q(v) = x/y only seeds Newton; h(v) is then exact, and
-                # h', h'' follow from the exact map (F = Y^2, Y = (e^v - eps e^-v)/2), because the
-                # second derivative of an interpolant would amplify rounding by O(n^4) at panel ends
-                c = prm[p, 0]
-                sig = prm[p, 1]
-                ell = prm[p, 2]
-                y = _v_to_y(t, ell)
-                Y = y - (0.0 if ell == -math.inf else math.exp(ell - t))
-                hh, x = _cluster_h(c, sig, y, y * h, pb, par, qd)
-                m, dm = _M(c, sig * x, pb, par, qd)
-                sm = math.sqrt(m)
-                yh = sig * sm + x * dm / (2.0 * sm)
-                hv = Y / yh
-                D = 2.0 * hh - Y * Y
-                S = 4.0 * hh - Y * Y
-                zv = D / (yh * math.sqrt(S))
-                hz = Y * math.sqrt(S) / D
-                dhz = (y * math.sqrt(S) + Y * (4.0 * hv - 2.0 * Y * y) / (2.0 * math.sqrt(S))) / D \
-                    - Y * math.sqrt(S) * (2.0 * hv - 2.0 * Y * y) / (D * D)
-                return hh, hz, dhz / zv, p
-            hz = ht / zt
-            hzz = (htt - hz * ztt) / (zt * zt)
-            return h, hz, hzz, p
-    return math.nan, math.nan, math.nan, -1
+    p0 = min(max(np.searchsorted(zlo, z, side="right") - 1, 0), npan - 1)
+    p = p0
+    t = solve_t(cZ[p], n, tt[p, 0], tt[p, 1], z0[p], z, cz[p])
+    h, ht, htt = eval_series_d(ch[p], n, tt[p, 0], tt[p, 1], t)
+    zt, ztt, _ = eval_series_d(cz[p], n, tt[p, 0], tt[p, 1], t)
+    if kinds[p] == 0:
+        h = t
+        ht = 1.0
+        htt = 0.0
+    elif kinds[p] == 1:
+        h = prm[p, 0] + prm[p, 1] * t * t
+        ht = 2.0 * prm[p, 1] * t
+        htt = 2.0 * prm[p, 1]
+    elif kinds[p] == 3:
+        x = math.exp(t)
+        h = prm[p, 0] + prm[p, 1] * x
+        ht = prm[p, 1] * x
+        htt = ht
+    else:
+        # cluster panel: the series q(v) = x/y only seeds Newton; h(v) is then exact, and
+        # h', h'' follow from the exact map (F = Y^2, Y = (e^v - eps e^-v)/2), because the
+        # second derivative of an interpolant would amplify rounding by O(n^4) at panel ends
+        c = prm[p, 0]
+        sig = prm[p, 1]
+        ell = prm[p, 2]
+        y = _v_to_y(t, ell)
+        Y = y - (0.0 if ell == -math.inf else math.exp(ell - t))
+        hh, x = _cluster_h(c, sig, y, y * h, pb, par, qd)
+        m, dm = _M(c, sig * x, pb, par, qd)
+        sm = math.sqrt(m)
+        yh = sig * sm + x * dm / (2.0 * sm)
+        hv = Y / yh
+        D = 2.0 * hh - Y * Y
+        S = 4.0 * hh - Y * Y
+        zv = D / (yh * math.sqrt(S))
+        hz = Y * math.sqrt(S) / D
+        dhz = (y * math.sqrt(S) + Y * (4.0 * hv - 2.0 * Y * y) / (2.0 * math.sqrt(S))) / D \
+            - Y * math.sqrt(S) * (2.0 * hv - 2.0 * Y * y) / (D * D)
+        return hh, hz, dhz / zv, p
+    hz = ht / zt
+    hzz = (htt - hz * ztt) / (zt * zt)
+    return h, hz, hzz, p
 
 
 @nb.njit(cache=True)
-def eval_profile(zq, kinds, prm, tt, z0, ch, cZ, cz, n, ext_lo, ext_hi, pb, par, qd):
+def eval_profile(zq, kinds, prm, tt, z0, zlo, ch, cZ, cz, n, ext_lo, ext_hi, pb, par, qd):
     # h, h', h'' at the points zq of the rising branch: panels, plus the flat cluster extensions
     # (z below ext_lo[5] or above ext_hi[5]) where dz/dv is constant to rounding.
     # ext = [active, c, sig, ell, v_edge, z_edge, slope, Mc]
@@ -493,7 +491,7 @@ def eval_profile(zq, kinds, prm, tt, z0, ch, cZ, cz, n, ext_lo, ext_hi, pb, par,
             HZ[i] = sig * sF / sM / ext[6]
             HZZ[i] = sig * y / sM / (ext[6] * ext[6])
         else:
-            h, hz, hzz, p = eval_h(kinds, prm, tt, z0, ch, cZ, cz, n, z, pb, par, qd)
+            h, hz, hzz, p = eval_h(kinds, prm, tt, z0, zlo, ch, cZ, cz, n, z, pb, par, qd)
             H[i] = h
             HZ[i] = hz
             HZZ[i] = hzz
