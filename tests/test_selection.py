@@ -73,3 +73,23 @@ def test_other_Oh_and_materials():
 def test_below_onset_raises():
     with pytest.raises(ValueError):
         ce.SlenderModel(ce.NeoHookean(), alpha=5.9).selected_state(1.0)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@given(la=st.floats(math.log(6.02), math.log(1e5)), Oh=st.floats(0.0, 10.0),
+       law=st.sampled_from(["nh", "gent", "mr"]), par=st.floats(0, 1))
+@settings(max_examples=15)
+def test_hypothesis_selected_state_exact_period_volume_and_conservation(la, Oh, law, par):
+    a = math.exp(la)
+    mat = {"nh": ce.NeoHookean(), "gent": ce.Gent(Jm=20 + 1e3 * par), "mr": ce.MooneyRivlin(ratio=2 * par)}[law]
+    if a <= 1.003 * ce.onset(mat):
+        return
+    s = ce.SlenderModel(mat, alpha=a).selected_state(Oh)
+    p = s.profile
+    assert abs(s.volume_error) < 1e-11 and abs(s.wavelength_error) < 1e-11
+    z = np.linspace(0, p.wavelength, 801)
+    assert np.max(np.abs(p.T(z) / p.Tbar - 1)) < 1e-9
+    assert np.max(np.abs(p.pbar_of(z) / p.pbar - 1)) < 1e-9
