@@ -22,7 +22,7 @@ import numpy as np
 
 from ._hdf5 import open_result, read_material, write_dataset, write_header
 
-_ARRAYS = ("kinds", "prm", "tt", "z0", "V0", "hend", "ch", "cz", "cZ", "cV", "ext_lo", "ext_hi")
+_ARRAYS = ("kinds", "prm", "tt", "z0", "zlo", "V0", "hend", "ch", "cz", "cZ", "cV", "ext_lo", "ext_hi")
 _SCALARS = ("z_lo", "z_hi", "V_total", "h_m", "n", "n_gauss", "error_estimate", "pbar", "Tbar")
 
 
@@ -126,6 +126,7 @@ class Profile:
     def _shift(self, zs: float) -> None:
         d = self.data
         d["z0"] = d["z0"] - zs
+        d["zlo"] = d["zlo"] - zs
         d["ext_lo"][5] -= zs
         d["ext_hi"][5] -= zs
         d["z_lo"] -= zs
@@ -134,9 +135,7 @@ class Profile:
     def _rising(self, zz):
         d = self.data
         zz = np.clip(np.asarray(zz, dtype=float), d["z_lo"], d["z_hi"])
-        # lower z of each panel (the value of an integrated series at t1 is the sum of its coefficients)
-        zlo = np.minimum(d["z0"], d["z0"] + d["cZ"].sum(axis=1))
-        return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"], zlo,
+        return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"], d["zlo"],
                                     d["ch"], d["cZ"], d["cz"], d["n"], d["ext_lo"], d["ext_hi"], self.data["pbar"],
                                     self.model.par, self._qd)
 
@@ -241,7 +240,10 @@ class Profile:
         # half-width beyond which the profile is within 1e-6 of its plateau(s)
         d = self.data
         slopes = [abs(e[6]) for e in (d["ext_lo"], d["ext_hi"]) if e[0] > 0.5]
-        base = max(abs(d["ext_lo"][5]), abs(d["ext_hi"][5]), 1.0)
+        slopes += [abs(d["prm"][p, 2]) for p in np.nonzero(d["kinds"] == 4)[0]]  # plateau tails
+        edges = [abs(x) for x in (d["ext_lo"][5], d["ext_hi"][5]) if x != 0.0]
+        edges += [abs(d["z0"][p]) for p in np.nonzero(d["kinds"] == 4)[0]]
+        base = max(edges + [1.0])
         return base + 14 * max(slopes + [1.0])
 
     def summary(self) -> dict:

@@ -300,6 +300,13 @@ def build_panel(kind, prm, t0, t1, n, pb, T, par, qd, row):
             yj = _v_to_y(tj, prm[2])
             xg = xg * (yj / yg)
             yg = yj
+        if kind == 4:
+            # plateau tail in x = |h - c|: store Q = (dz/dxi - G_c) / x, smooth in x (G_c = prm[2])
+            h, dh, dz, x = _node_values(3, prm, math.log(tj), pb, T, par, qd, xg)
+            hv[j] = h
+            zt[j] = (dz - prm[2]) / tj
+            vt[j] = 0.0
+            continue
         h, dh, dz, x = _node_values(kind, prm, tj, pb, T, par, qd, xg)
         if kind == 2:
             xg = x
@@ -405,12 +412,43 @@ def solve_t(cZ, n, t0, t1, z0, z, cz):
 
 
 @nb.njit(cache=True)
+def _eval_tail(pr, xt, zt, cS, cQ, n, z):
+    # Plateau tail: z - zt = G_c log(x/xt) + S(x) - S(xt), S' = Q; Newton in u = log(x/xt) <= 0.
+    c = pr[0]
+    sig = pr[1]
+    Gc = pr[2]
+    St = eval_series(cS, n + 1, 0.0, xt, xt)
+    u = min((z - zt) / Gc, 0.0)
+    for it in range(60):
+        if u < -700.0:
+            break
+        x = xt * math.exp(u)
+        f = Gc * u + eval_series(cS, n + 1, 0.0, xt, x) - St - (z - zt)
+        G = Gc + x * eval_series(cQ, n, 0.0, xt, x)
+        du = f / G
+        un = min(u - du, 0.0)
+        if abs(un - u) <= 1e-15 * max(1.0, abs(u)):
+            u = un
+            break
+        u = un
+    if u < -700.0:
+        return c, 0.0, 0.0, -1
+    x = xt * math.exp(u)
+    Q, dQ, _ = eval_series_d(cQ, n, 0.0, xt, x)
+    G = Gc + x * Q
+    dG = Q + x * dQ
+    return c + sig * x, sig * x / G, sig * x * (G - x * dG) / (G * G * G), -1
+
+
+@nb.njit(cache=True)
 def eval_h(kinds, prm, tt, z0, zlo, ch, cZ, cz, n, z, pb, par, qd):
     # h(z) on the panels (z inside the covered range), with h', h'' from the series.  The panels
     # tile the branch in increasing z: zlo[p] is the lower z of panel p (binary search).
     npan = kinds.shape[0]
     p0 = min(max(np.searchsorted(zlo, z, side="right") - 1, 0), npan - 1)
     p = p0
+    if kinds[p] == 4:
+        return _eval_tail(prm[p], tt[p, 1], z0[p], cZ[p], cz[p], n, z)
     t = solve_t(cZ[p], n, tt[p, 0], tt[p, 1], z0[p], z, cz[p])
     h, ht, htt = eval_series_d(ch[p], n, tt[p, 0], tt[p, 1], t)
     zt, ztt, _ = eval_series_d(cz[p], n, tt[p, 0], tt[p, 1], t)
@@ -517,6 +555,16 @@ def z_of_h(hq, kinds, prm, tt, hend, z0, cZ, n, ext_lo, ext_hi, pb, par, qd):
                     t = h
                 elif k == 1:
                     t = math.sqrt(max(prm[p, 1] * (h - prm[p, 0]), 0.0))
+                elif k == 4:
+                    x = prm[p, 1] * (h - prm[p, 0])
+                    xt = tt[p, 1]
+                    if x <= 0.0:
+                        out[i] = -math.inf * prm[p, 1]
+                    else:
+                        St = eval_series(cZ[p], n + 1, 0.0, xt, xt)
+                        out[i] = z0[p] + prm[p, 2] * math.log(x / xt) + eval_series(cZ[p], n + 1, 0.0, xt, x) - St
+                    found = True
+                    break
                 elif k == 3:
                     t = math.log(max(prm[p, 1] * (h - prm[p, 0]), 1e-300))
                 else:
@@ -575,6 +623,7 @@ def assemble(kinds, prm, tt, dirs, n, pb, T, par, qd):
     npan = kinds.shape[0]
     z0 = np.empty(npan)
     V0 = np.empty(npan)
+    zlo = np.empty(npan)
     hend = np.empty((npan, 2))
     ch = np.empty((npan, n))
     cz = np.empty((npan, n))
@@ -596,7 +645,12 @@ def assemble(kinds, prm, tt, dirs, n, pb, T, par, qd):
         cV[p] = c_V
         Zt1 = eval_series(c_Z, n + 1, t0, t1, t1)
         Vt1 = eval_series(c_V, n + 1, t0, t1, t1)
-        if dirs[p] > 0:
+        if kinds[p] == 4:
+            # the tail runs from the panel edge x_t (z0 = z there) to the plateau at z = -+inf
+            z0[p] = zrun
+            V0[p] = Vrun
+            zlo[p] = -math.inf if prm[p, 1] > 0 else zrun
+        elif dirs[p] > 0:
             z0[p] = zrun
             V0[p] = Vrun
             zrun += Zt1
@@ -606,6 +660,8 @@ def assemble(kinds, prm, tt, dirs, n, pb, T, par, qd):
             V0[p] = Vrun - Vt1
             zrun = z0[p]
             Vrun = V0[p]
+        if kinds[p] != 4:
+            zlo[p] = min(z0[p], z0[p] + Zt1)
         k = kinds[p]
         for j in range(2):
             t = t0 if j == 0 else t1
@@ -615,7 +671,9 @@ def assemble(kinds, prm, tt, dirs, n, pb, T, par, qd):
                 hend[p, j] = prm[p, 0] + prm[p, 1] * _v_to_y(t, prm[p, 2]) * eval_series(c_h, n, t0, t1, t)
             elif k == 0:
                 hend[p, j] = t
+            elif k == 4:
+                hend[p, j] = prm[p, 0] + prm[p, 1] * t
             else:
                 hend[p, j] = prm[p, 0] + prm[p, 1] * t * t
         err = max(err, e)
-    return z0, V0, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad
+    return z0, V0, zlo, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad

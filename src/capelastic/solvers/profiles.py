@@ -46,6 +46,10 @@ V_SPAN = 40.0
 #: First panel length and growth factor of the graded cluster panels (in the log variable).
 PANEL_FIRST = 0.25
 PANEL_GROWTH = 2.0
+#: A plateau's tail panel (in x = |h - c|) starts TAIL_XI below the graded panels' top in log x, and
+#: no farther than TAIL_FRACTION times the distance from c to a singular radius of W.
+TAIL_XI = 2.0
+TAIL_FRACTION = 0.25
 
 _GL: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
@@ -105,11 +109,15 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
             raise NoSolutionError(f"uniform state h={c!r} is not a minimum of F (F''={2 * Mc!r}): not a thread/plateau")
         slope = k.cluster_slope(c, sig, pbar, par)
         if ell == -math.inf:
-            # double root: panels in xi = log|h - c|, no inversion needed
+            # double root: panels in xi = log|h - c| down to x_t, then one tail panel in x = |h - c|
+            # where dz/dxi - G_c = O(x) is smooth (x_t well inside the distance to a singular radius)
             xi = math.log(abs(h_edge - c))
-            edges = k.panel_edges_cluster(-math.inf, xi, vspan, PANEL_FIRST, PANEL_GROWTH)
+            d = min(c - qd[1], qd[2] - c)
+            xi_t = min(xi - TAIL_XI, math.log(TAIL_FRACTION * d))
+            edges = k.panel_edges_cluster(xi_t, xi, vspan, PANEL_FIRST, PANEL_GROWTH)
             out = [(3, [c, sig, ell, 0.0], e0, e1) for e0, e1 in zip(edges[:-1], edges[1:])]
-            return out, np.array([2.0, c, sig, ell, edges[0], 0.0, slope, Mc])
+            out.insert(0, (4, [c, sig, slope, 0.0], 0.0, math.exp(edges[0])))
+            return out, np.zeros(8)
         v_edge = k.cluster_v(c, sig, ell, h_edge, pbar, par, qd)
         v0 = 0.5 * ell if ell > -math.inf else -math.inf
         if not v_edge > v0:
@@ -148,7 +156,8 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
     prm = np.array([sp_[1] for sp_ in specs], dtype=np.float64).reshape(npan, 4)
     tt = np.array([(sp_[2], sp_[3]) for sp_ in specs], dtype=np.float64).reshape(npan, 2)
     dirs = np.array([sp_[4] for sp_ in specs], dtype=np.int64)
-    z0, V0, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad = k.assemble(kinds, prm, tt, dirs, n, pbar, Tbar, par, qd)
+    z0, V0, zlo, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad = k.assemble(kinds, prm, tt, dirs, n, pbar, Tbar, par,
+                                                                           qd)
     if bad >= 0:
         t0, t1 = tt[bad]
         raise NoSolutionError(
@@ -160,24 +169,24 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
     if hi.kind == "cluster":
         ext_hi[5] = zrun
     # z at the two ends of the branch (turning points; +-inf at double roots)
-    z_lo = _end_z(lo, ext_lo, 0.0)
-    z_hi = _end_z(hi, ext_hi, zrun)
+    z_lo = _end_z(lo, ext_lo, 0.0, -1)
+    z_hi = _end_z(hi, ext_hi, zrun, 1)
     # volume of the flat extensions (h = c there to O(e^-40)); infinite at double roots
     if ext_lo[0] > 0.5:
         Vrun += ext_lo[1] ** 2 * (ext_lo[5] - z_lo)
     if ext_hi[0] > 0.5:
         Vrun += ext_hi[1] ** 2 * (z_hi - ext_hi[5])
-    return dict(kinds=kinds, prm=prm, tt=tt, z0=z0, V0=V0, hend=hend, ch=ch, cz=cz, cZ=cZ, cV=cV,
+    return dict(kinds=kinds, prm=prm, tt=tt, z0=z0, zlo=zlo, V0=V0, hend=hend, ch=ch, cz=cz, cZ=cZ, cV=cV,
                 ext_lo=ext_lo, ext_hi=ext_hi, z_lo=z_lo, z_hi=z_hi, V_total=Vrun, h_m=hm, n=n,
                 n_gauss=n_gauss, error_estimate=err, pbar=float(pbar), Tbar=float(Tbar),
                 lo=(lo.kind, lo.anchor, lo.ell), hi=(hi.kind, hi.anchor, hi.ell))
 
 
-def _end_z(end: End, ext, z_panel_end):
+def _end_z(end: End, ext, z_panel_end, side):
     if end.kind == "simple":
         return z_panel_end
     if end.ell == -math.inf:
-        return -math.inf if ext[2] > 0 else math.inf
+        return side * math.inf  # a plateau: the rising branch starts at -inf, ends at +inf
     if ext[0] < 0.5:  # panels reach the turning point
         return z_panel_end
     v0 = 0.5 * end.ell
