@@ -60,6 +60,30 @@ def _seg(c, x, pb, par, qd, mode):
     # then converges geometrically for any d, and the rule depends smoothly on x (no switching, so
     # the profile's series stay smooth to rounding).
     tot = 0.0
+    if not (math.isfinite(d0) and math.isfinite(d1)):
+        # one singular side at most (laws without locking): a single rule on [0, 1] mapped towards
+        # that side, t = d (exp(s log(1 + 1/d)) - 1); the choice is fixed per model, so smooth in x
+        toward0 = math.isfinite(d0)
+        d = d0 if toward0 else d1
+        lam = math.log1p(1.0 / d) if math.isfinite(d) else 0.0
+        for i in range(K):
+            sn = 0.5 * (qd[3 + i] + 1.0)
+            if lam > 1e-12:
+                u = d * math.expm1(sn * lam)
+                du = lam * (u + d)
+            else:
+                u = sn
+                du = 1.0
+            t = u if toward0 else 1.0 - u
+            wt = 0.5 * qd[3 + K + i] * du
+            hh = c + t * x
+            if mode == 0:
+                tot += wt * (1.0 - t) * _F2(hh, pb, par)
+            elif mode == 1:
+                tot += wt * (1.0 - t) * t * E3(hh, par)
+            else:
+                tot += wt * _F1(hh, pb, par)
+        return tot
     for half in range(2):
         d = d0 if half == 0 else d1
         lam = math.log1p(0.5 / d) if math.isfinite(d) else 0.0
@@ -156,12 +180,22 @@ def root_F1(a, b, pb, par):
 
 
 @nb.njit(cache=True)
-def _cheb_coeffs(f, out):
+def _cheb_table(n):
+    # cos(pi k (j + 1/2) / n): the transform from values at first-kind points to coefficients
+    tab = np.empty((n, n))
+    for k in range(n):
+        for j in range(n):
+            tab[k, j] = math.cos(math.pi * k * (j + 0.5) / n)
+    return tab
+
+
+@nb.njit(cache=True)
+def _cheb_coeffs(f, out, tab):
     n = f.shape[0]
     for k in range(n):
         s = 0.0
         for j in range(n):
-            s += f[j] * math.cos(math.pi * k * (j + 0.5) / n)
+            s += f[j] * tab[k, j]
         out[k] = s * (2.0 / n) if k > 0 else s / n
 
 
@@ -285,7 +319,7 @@ def _node_values(kind, prm, t, pb, T, par, qd, xg):
 
 
 @nb.njit(cache=True)
-def build_panel(kind, prm, t0, t1, n, pb, T, par, qd, row):
+def build_panel(kind, prm, t0, t1, n, pb, T, par, qd, tab):
     # Fill one panel row: [kind, prm0..2, t0, t1, z0(0), V0(0), ...] and its series.
     hv = np.empty(n)
     zt = np.empty(n)
@@ -293,7 +327,7 @@ def build_panel(kind, prm, t0, t1, n, pb, T, par, qd, row):
     xg = prm[3]
     yg = _v_to_y(t1, prm[2]) if kind == 2 else 1.0
     for j in range(n):
-        xj = math.cos(math.pi * (j + 0.5) / n)
+        xj = tab[1, j]  # cos(pi (j + 1/2) / n), the j-th first-kind point
         tj = 0.5 * (t0 + t1) + 0.5 * (t1 - t0) * xj
         # nodes run from t1 down to t0: x scales like y, so the previous ratio x/y is a good guess
         if kind == 2:
@@ -318,9 +352,9 @@ def build_panel(kind, prm, t0, t1, n, pb, T, par, qd, row):
     ch = np.empty(n)
     cz = np.empty(n)
     cv = np.empty(n)
-    _cheb_coeffs(hv, ch)
-    _cheb_coeffs(zt, cz)
-    _cheb_coeffs(vt, cv)
+    _cheb_coeffs(hv, ch, tab)
+    _cheb_coeffs(zt, cz, tab)
+    _cheb_coeffs(vt, cv, tab)
     cZ = np.empty(n + 1)
     cV = np.empty(n + 1)
     _cheb_integrate(cz, cZ, 0.5 * (t1 - t0))
@@ -633,10 +667,11 @@ def assemble(kinds, prm, tt, dirs, n, pb, T, par, qd):
     zrun = 0.0
     Vrun = 0.0
     bad = -1
+    tab = _cheb_table(n)
     for p in range(npan):
         t0 = tt[p, 0]
         t1 = tt[p, 1]
-        c_h, c_z, c_Z, c_V, ok, e = build_panel(kinds[p], prm[p], t0, t1, n, pb, T, par, qd, 0)
+        c_h, c_z, c_Z, c_V, ok, e = build_panel(kinds[p], prm[p], t0, t1, n, pb, T, par, qd, tab)
         if not ok and bad < 0:
             bad = p
         ch[p] = c_h
