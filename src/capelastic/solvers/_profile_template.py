@@ -36,11 +36,9 @@ def _F2(x, pb, par):
 @nb.njit(cache=True)
 def _seg(c, x, pb, par, qd, mode):
     # int_0^1 g(t) dt with g = (1-t) F2(c + t x) (mode 0), (1-t) t F3(c + t x) (mode 1) or
-    # F1(c + t x) (mode 2) (Fk the k-th derivative of F), by Gauss-Legendre on panels graded
-    # geometrically towards an end that lies near a singularity of the elastic energy (qd[1], qd[2]:
-    # h = 0, locking radii), where a single rule would converge slowly (thin threads, Gent threads
-    # close to locking).
-    K = int(qd[0])
+    # F1(c + t x) (mode 2) (Fk the k-th derivative of F), by Gauss-Legendre rules mapped towards an
+    # end that lies near a singularity of the elastic energy (qd[1], qd[2]: h = 0, locking radii),
+    # where a plain rule would converge slowly (thin threads, Gent threads close to locking).
     if x == 0.0:
         if mode == 0:
             return 0.5 * _F2(c, pb, par)
@@ -59,51 +57,40 @@ def _seg(c, x, pb, par, qd, mode):
     # singularity from that end), which moves the near-singularity to s = -inf: Gauss-Legendre in s
     # then converges geometrically for any d, and the rule depends smoothly on x (no switching, so
     # the profile's series stay smooth to rounding).
-    tot = 0.0
     if not (math.isfinite(d0) and math.isfinite(d1)):
         # one singular side at most (laws without locking): a single rule on [0, 1] mapped towards
-        # that side, t = d (exp(s log(1 + 1/d)) - 1); the choice is fixed per model, so smooth in x
+        # that side; the choice is fixed per model, so smooth in x
         toward0 = math.isfinite(d0)
-        d = d0 if toward0 else d1
-        lam = math.log1p(1.0 / d) if math.isfinite(d) else 0.0
-        for i in range(K):
-            sn = 0.5 * (qd[3 + i] + 1.0)
-            if lam > 1e-12:
-                u = d * math.expm1(sn * lam)
-                du = lam * (u + d)
-            else:
-                u = sn
-                du = 1.0
-            t = u if toward0 else 1.0 - u
-            wt = 0.5 * qd[3 + K + i] * du
-            hh = c + t * x
-            if mode == 0:
-                tot += wt * (1.0 - t) * _F2(hh, pb, par)
-            elif mode == 1:
-                tot += wt * (1.0 - t) * t * E3(hh, par)
-            else:
-                tot += wt * _F1(hh, pb, par)
-        return tot
-    for half in range(2):
-        d = d0 if half == 0 else d1
-        lam = math.log1p(0.5 / d) if math.isfinite(d) else 0.0
-        for i in range(K):
-            sn = 0.5 * (qd[3 + i] + 1.0)
-            if lam > 1e-12:
-                u = d * math.expm1(sn * lam)
-                du = lam * (u + d)
-            else:
-                u = 0.5 * sn
-                du = 0.5
-            t = u if half == 0 else 1.0 - u
-            wt = 0.5 * qd[3 + K + i] * du
-            hh = c + t * x
-            if mode == 0:
-                tot += wt * (1.0 - t) * _F2(hh, pb, par)
-            elif mode == 1:
-                tot += wt * (1.0 - t) * t * E3(hh, par)
-            else:
-                tot += wt * _F1(hh, pb, par)
+        return _mapped_rule(c, x, pb, par, qd, mode, d0 if toward0 else d1, 1.0, toward0)
+    return (_mapped_rule(c, x, pb, par, qd, mode, d0, 0.5, True)
+            + _mapped_rule(c, x, pb, par, qd, mode, d1, 0.5, False))
+
+
+@nb.njit(cache=True)
+def _mapped_rule(c, x, pb, par, qd, mode, d, span, toward0):
+    # Gauss-Legendre on the piece of [0, 1] of length `span` next to t = 0 (toward0) or t = 1,
+    # mapped by u = d (exp(s log(1 + span/d)) - 1) towards that end (d: distance of the singularity
+    # from it, in units of t; d = inf gives the plain rule).
+    K = int(qd[0])
+    lam = math.log1p(span / d) if math.isfinite(d) else 0.0
+    tot = 0.0
+    for i in range(K):
+        sn = 0.5 * (qd[3 + i] + 1.0)
+        if lam > 1e-12:
+            u = d * math.expm1(sn * lam)
+            du = lam * (u + d)
+        else:
+            u = span * sn
+            du = span
+        t = u if toward0 else 1.0 - u
+        wt = 0.5 * qd[3 + K + i] * du
+        hh = c + t * x
+        if mode == 0:
+            tot += wt * (1.0 - t) * _F2(hh, pb, par)
+        elif mode == 1:
+            tot += wt * (1.0 - t) * t * E3(hh, par)
+        else:
+            tot += wt * _F1(hh, pb, par)
     return tot
 
 
