@@ -7,35 +7,43 @@ The elastic Rayleigh-Plateau instability, its cylinders-on-a-string (COAS) and b
 >>> model = ce.SlenderModel(ce.NeoHookean(), alpha=102.0)
 >>> round(model.coexistence().h1, 6)
 0.176543
+
+Architecture (data flow one way): :mod:`~capelastic.materials` -> :mod:`~capelastic.energies` ->
+:mod:`~capelastic.models` -> :mod:`~capelastic.solvers` -> :mod:`~capelastic.results`, with
+:mod:`~capelastic.codegen` (sympy -> compiled kernels) and :mod:`~capelastic.numerics` (generic
+compiled numerics) beside them, :mod:`~capelastic.studies` (sweeps, the phase map) and
+:mod:`~capelastic.cli` on top.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0.dev0"
 
-from .errors import (AdmissibilityError, CapelasticError, CheckpointError, ConvergenceError, MaterialError,
-                     NoSolutionError)
-from .materials import Gent, Material, MooneyRivlin, NeoHookean, stresses
+from .errors import (AdmissibilityError, CapelasticError, CheckpointError, ConvergenceError, KernelContractError,
+                     MaterialError, NoSolutionError)
+from .materials import Gent, Material, MooneyRivlin, NeoHookean, load_material, stresses
 from .energies import ElasticEnergy, Energy, SurfaceEnergy, TotalEnergy
-from .models import SlenderModel
-from .results.profile import Profile
-from .results.uniform import CoexistenceResult, CriticalPoint
-from .solvers.coexistence import coexistence, critical_point, spinodal_radii
+from .models import AxisymmetricModel, Model, SlenderModel
+from . import api as _api  # noqa: F401  (attaches the solver shorthands to the models)
 
-# Heavier parts load on first use (PEP 562): a statics run or `capelastic coexistence` does not pay
-# for the dynamics, eigen or sweep modules at start-up.
+# Everything else loads on first use (PEP 562): a statics run or `capelastic coexistence` does not
+# pay for the dynamics, eigen or sweep modules at start-up.
+_S = "solvers.slender"
+_A = "solvers.axisymmetric"
 _LAZY = {
-    "onset": "solvers.dispersion", "growth_rate": "solvers.dispersion", "fastest_mode": "solvers.dispersion",
-    "linear_spectrum": "solvers.dispersion", "FastestMode": "solvers.dispersion",
-    "evolve": "solvers.timestepping", "read_evolution": "solvers.timestepping",
-    "EvolutionResult": "results.evolution",
-    "SelectedState": "solvers.selection", "bead_asymptote": "solvers.selection",
-    "selection_radius": "solvers.selection",
-    "AxisymmetricModel": "models._axisymmetric",
-    "exact_growth_rate": "solvers.exact_dispersion", "exact_fastest_mode": "solvers.exact_dispersion",
-    "exact_cutoff": "solvers.exact_dispersion", "marginal_alpha_exact": "solvers.exact_dispersion",
-    "rayleigh_growth_rate": "solvers.exact_dispersion", "stokes_growth_rate": "solvers.exact_dispersion",
-    "slender_growth_rate": "solvers.exact_dispersion",
-    "sweep": "sweeps", "SweepResult": "sweeps",
-    "phase_map": "phase_map", "PhaseMap": "phase_map",
+    "coexistence": f"{_S}.coexistence", "critical_point": f"{_S}.coexistence", "spinodal_radii": f"{_S}.coexistence",
+    "onset": f"{_S}.dispersion", "growth_rate": f"{_S}.dispersion", "fastest_mode": f"{_S}.dispersion",
+    "linear_spectrum": f"{_S}.dispersion",
+    "evolve": f"{_S}.timestepping", "read_evolution": f"{_S}.timestepping",
+    "selected_state": f"{_S}.selection", "periodic_state": f"{_S}.selection",
+    "bead_asymptote": f"{_S}.selection", "selection_radius": f"{_S}.selection",
+    "exact_growth_rate": f"{_A}.exact_dispersion", "exact_fastest_mode": f"{_A}.exact_dispersion",
+    "exact_cutoff": f"{_A}.exact_dispersion", "marginal_alpha_exact": f"{_A}.exact_dispersion",
+    "rayleigh_growth_rate": f"{_A}.exact_dispersion", "stokes_growth_rate": f"{_A}.exact_dispersion",
+    "slender_growth_rate": f"{_A}.exact_dispersion",
+    "Result": "results.base", "read_result": "results.base",
+    "Profile": "results.profile", "CoexistenceResult": "results.uniform", "CriticalPoint": "results.uniform",
+    "FastestMode": "results.modes", "SelectedState": "results.selection", "EvolutionResult": "results.evolution",
+    "sweep": "studies.sweeps", "SweepResult": "studies.sweeps",
+    "phase_map": "studies.phase_map", "PhaseMap": "studies.phase_map",
 }
 
 
@@ -56,20 +64,22 @@ def __dir__():
 __all__ = [
     "__version__",
     # materials and energies
-    "Material", "NeoHookean", "Gent", "MooneyRivlin", "stresses",
+    "Material", "NeoHookean", "Gent", "MooneyRivlin", "stresses", "load_material",
     "Energy", "SurfaceEnergy", "ElasticEnergy", "TotalEnergy",
     # models
-    "SlenderModel",
-    # solvers and results
+    "Model", "SlenderModel", "AxisymmetricModel",
+    # slender solvers
     "coexistence", "critical_point", "spinodal_radii", "onset", "bead_asymptote", "selection_radius",
-    "growth_rate", "fastest_mode", "linear_spectrum", "FastestMode", "evolve", "read_evolution", "EvolutionResult",
-    "CoexistenceResult", "CriticalPoint", "Profile", "SelectedState",
-    # full axisymmetric linear stability
-    "AxisymmetricModel", "exact_growth_rate", "exact_fastest_mode", "exact_cutoff", "marginal_alpha_exact",
+    "growth_rate", "fastest_mode", "linear_spectrum", "evolve", "read_evolution", "selected_state", "periodic_state",
+    # full axisymmetric closed forms
+    "exact_growth_rate", "exact_fastest_mode", "exact_cutoff", "marginal_alpha_exact",
     "rayleigh_growth_rate", "stokes_growth_rate", "slender_growth_rate",
+    # results
+    "Result", "read_result", "CoexistenceResult", "CriticalPoint", "Profile", "FastestMode", "SelectedState",
+    "EvolutionResult",
     # sweeps and the phase map
     "sweep", "SweepResult", "phase_map", "PhaseMap",
     # errors
     "CapelasticError", "MaterialError", "AdmissibilityError", "NoSolutionError", "ConvergenceError",
-    "CheckpointError",
+    "CheckpointError", "KernelContractError",
 ]

@@ -29,3 +29,8 @@ class ConvergenceError(CapelasticError, RuntimeError):
 
 class CheckpointError(CapelasticError, ValueError):
     """A corrupt, foreign or incompatible checkpoint / result file."""
+
+
+class KernelContractError(CapelasticError, TypeError):
+    """Generated kernels that do not match what a generic compiled routine expects (a missing
+    kernel, another ABI or arity); raised before any compiled code runs."""

@@ -1,7 +1,13 @@
-"""Code generation: sympy expressions -> cached numba kernel modules."""
+"""Code generation: sympy expressions -> cached numba ``cfunc`` kernels with a checked contract.
 
-from ._build import (EVENTS, Kernel, cache_clear, cache_dir, cache_info, kernel_module, render_kernels,
-                     template_source)
+See :mod:`capelastic.codegen.abi` (calling convention), :mod:`~capelastic.codegen.render`
+(printing), :mod:`~capelastic.codegen.cache` (the on-disk cache) and
+:mod:`~capelastic.codegen.contract` (kernel tables checked before compiled code runs).
+"""
 
-__all__ = ["EVENTS", "Kernel", "cache_clear", "cache_dir", "cache_info", "kernel_module", "render_kernels",
-           "template_source"]
+from .cache import EVENTS, cache_clear, cache_dir, cache_info, kernel_module, source_digest
+from .contract import BoundKernel, KernelSet, Layout
+from .render import Kernel, render_kernels
+
+__all__ = ["EVENTS", "Kernel", "KernelSet", "BoundKernel", "Layout", "cache_clear", "cache_dir", "cache_info",
+           "kernel_module", "render_kernels", "source_digest"]

@@ -23,8 +23,16 @@ I1, I2 = sp.symbols("I1 I2", positive=True)
 _REGISTRY: dict[str, type["Material"]] = {}
 
 
+def _norm(name: str) -> str:
+    return name.lower().replace("-", "").replace("_", "")
+
+
 def registered_materials() -> dict[str, type["Material"]]:
-    """Name -> class of every material class defined so far (built-in and user subclasses)."""
+    """Name -> class of every material class defined so far (built-in and user subclasses).
+
+    One registry serves the command line, sweeps, the phase map and every file reader: a class is
+    registered under its ``name`` (if it sets one), its class name and ``module:qualname``.
+    """
     return dict(_REGISTRY)
 
 
@@ -63,6 +71,7 @@ class Material:
         key = cls.__dict__.get("name") or cls.__name__
         _REGISTRY[key] = cls
         _REGISTRY[cls.__name__] = cls
+        _REGISTRY[f"{cls.__module__}:{cls.__qualname__}"] = cls
 
     # ------------------------------------------------------------------ user interface
     def strain_energy(self, I1, I2, **params):  # pragma: no cover - abstract
@@ -106,6 +115,12 @@ class Material:
     @property
     def cache_key(self) -> str:
         """Hash of everything of the material that shapes generated code (not parameter values)."""
+        key = (type(self), "cache_key")
+        if key not in _EXPR_CACHE:
+            _EXPR_CACHE[key] = self._cache_key()
+        return _EXPR_CACHE[key]
+
+    def _cache_key(self) -> str:
         W = self.energy_expr()
         g = self.domain_expr()
         text = "|".join(
@@ -148,8 +163,11 @@ class Material:
         self.validate()
 
     def to_dict(self) -> dict:
+        """``{"type": name, "class": "module:qualname", **parameters}`` (numbers and strings only)."""
         # the class's own name only: a user subclass of Gent must not be written as "gent"
-        return {"type": type(self).__dict__.get("name") or type(self).__name__, **self.parameters}
+        cls = type(self)
+        return {"type": cls.__dict__.get("name") or cls.__name__, "class": f"{cls.__module__}:{cls.__qualname__}",
+                **self.parameters}
 
 
 _EXPR_CACHE: dict = {}
@@ -177,18 +195,89 @@ def _domain_expr(material: Material):
     return _EXPR_CACHE[key]
 
 
-def material_from_dict(d: dict) -> Material:
-    """Rebuild a material from :meth:`Material.to_dict` output (registry lookup, no eval)."""
+def material_class(spec: str, *, allow_import: bool = True) -> type[Material]:
+    """The material class named by ``spec``.
+
+    ``spec`` is a registered name (``"neo-hookean"``, ``"gent"``, ``"mooney-rivlin"``, a class name;
+    case, ``-`` and ``_`` do not matter) or ``"package.module:Class"``, which imports the module
+    (with :mod:`importlib`; nothing is evaluated) if it is not imported yet and ``allow_import``.
+    """
+    import importlib
+    import sys
+
+    if not isinstance(spec, str) or not spec:
+        raise MaterialError(f"material={spec!r} must be a name or 'module:Class'")
+    if spec in _REGISTRY:
+        return _REGISTRY[spec]
+    if ":" in spec:
+        mod_name, _, qual = spec.partition(":")
+        if not (all(p.isidentifier() for p in mod_name.split(".")) and all(p.isidentifier() for p in qual.split("."))):
+            raise MaterialError(f"material={spec!r}: 'module:Class' must be dotted identifiers")
+        if mod_name not in sys.modules and not allow_import:
+            raise MaterialError(f"material class {spec!r} is not defined in this process: import {mod_name} first")
+        try:
+            obj = importlib.import_module(mod_name)
+        except ImportError as exc:
+            raise MaterialError(f"material={spec!r}: cannot import module {mod_name!r} ({exc})") from None
+        for part in qual.split("."):
+            obj = getattr(obj, part, None)
+            if obj is None:
+                raise MaterialError(f"material={spec!r}: module {mod_name!r} has no {qual!r}")
+        if not (isinstance(obj, type) and issubclass(obj, Material)):
+            raise MaterialError(f"material={spec!r} is not a capelastic Material subclass")
+        return obj
+    by_norm = {_norm(k): v for k, v in _REGISTRY.items() if ":" not in k}
+    by_norm.update({"nh": by_norm.get("neohookean"), "mr": by_norm.get("mooneyrivlin")})
+    cls = by_norm.get(_norm(spec))
+    if cls is None:
+        known = sorted(k for k in _REGISTRY if ":" not in k)
+        raise MaterialError(f"unknown material {spec!r}; known: {known}, or give 'package.module:Class'")
+    return cls
+
+
+def load_material(spec, **params) -> Material:
+    """A material from a name or ``module:Class`` and its parameters (others are an error).
+
+    >>> load_material("gent", Jm=20.0)
+    Gent(Jm=20.0)
+    """
+    if isinstance(spec, Material):
+        return attrs.evolve(spec, **params) if params else spec
+    cls = material_class(spec)
+    names = [f.name for f in attrs.fields(cls)]
+    unknown = sorted(set(params) - set(names))
+    if unknown:
+        raise ValueError(f"material {spec!r} ({cls.__name__}) has no parameter(s) {unknown}; its parameters are {names}")
+    try:
+        return cls(**{k: float(v) for k, v in params.items()})
+    except (TypeError, ValueError) as exc:
+        if isinstance(exc, MaterialError):
+            raise
+        raise ValueError(f"material {spec!r}: {exc}") from None
+
+
+def material_from_dict(d: dict, *, allow_import: bool = False) -> Material:
+    """Rebuild a material from :meth:`Material.to_dict` output (registry lookup, never eval).
+
+    A class that is not registered in this process is imported from its ``"class"`` record only with
+    ``allow_import=True`` (a file names the module; importing runs its code).
+    """
     d = dict(d)
     if "type" not in d:
         raise MaterialError(f"material record {d!r} has no 'type' key")
     name = d.pop("type")
-    try:
+    qual = d.pop("class", None)
+    cls = None
+    if qual is not None and qual in _REGISTRY:
+        cls = _REGISTRY[qual]
+    elif qual is not None and allow_import:
+        cls = material_class(str(qual))
+    elif name in _REGISTRY:
         cls = _REGISTRY[name]
-    except KeyError:
+    if cls is None:
         raise MaterialError(
-            f"unknown material type {name!r}; known: {sorted(_REGISTRY)} (define or import the class first)"
-        ) from None
+            f"unknown material type {name!r}; known: {sorted(k for k in _REGISTRY if ':' not in k)} (define or import "
+            f"the class {qual or name!r} first)")
     names = [f.name for f in attrs.fields(cls)]
     unknown = sorted(set(d) - set(names))
     if unknown:

@@ -72,15 +72,3 @@ class MooneyRivlin(Material):
         r = float(self.ratio)
         if not (math.isfinite(r) and r >= 0):
             raise ValueError(f"MooneyRivlin: ratio={self.ratio!r} is outside the admissible range 0 <= ratio < inf")
-
-
-def material_from_cli(name: str, **params) -> Material:
-    """Material from a command-line name (neo-hookean, gent, mooney-rivlin) and parameters."""
-    key = name.lower().replace("_", "-")
-    table = {"neo-hookean": NeoHookean, "neohookean": NeoHookean, "nh": NeoHookean,
-             "gent": Gent, "mooney-rivlin": MooneyRivlin, "mooneyrivlin": MooneyRivlin, "mr": MooneyRivlin}
-    if key not in table:
-        raise ValueError(f"material={name!r} is not one of {sorted(set(table))}")
-    cls = table[key]
-    names = [f.name for f in attrs.fields(cls)]
-    return cls(**{k: v for k, v in params.items() if k in names and v is not None})

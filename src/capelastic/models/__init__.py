@@ -1,5 +1,7 @@
-"""Models: the slender thread h(z) and (later) the full axisymmetric problem."""
+"""Models: the slender thread h(z) and the full axisymmetric problem (physics only, no solvers)."""
 
-from ._slender import SlenderModel, check_alpha, register_kernel_kind
+from .axisymmetric import AxisymmetricModel
+from .base import Model, Physics
+from .slender import SlenderModel
 
-__all__ = ["SlenderModel", "check_alpha", "register_kernel_kind"]
+__all__ = ["Model", "Physics", "SlenderModel", "AxisymmetricModel"]

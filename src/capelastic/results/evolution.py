@@ -7,14 +7,16 @@ import json
 import attrs
 import numpy as np
 
+from .base import Result
+
 __all__ = ["EvolutionResult"]
 
 _KIND = "slender-evolution"
 _DIAG = ("t", "dt", "volume", "free_energy", "kinetic", "dissipation", "vmax", "error")
 
 
-@attrs.define(eq=False)
-class EvolutionResult:
+@attrs.define(eq=False, kw_only=True)
+class EvolutionResult(Result):
     """Final state and history of a run of the slender dynamics.
 
     Attributes
@@ -62,6 +64,8 @@ class EvolutionResult:
     stats: dict = attrs.field(factory=dict)
     path: str | None = None
 
+    KIND = _KIND
+
     @property
     def energy(self) -> np.ndarray:
         """Total energy (free + kinetic) per step."""
@@ -84,8 +88,9 @@ class EvolutionResult:
                    t=diag[:, 0].copy(), free_energy=diag[:, 3].copy(), kinetic=diag[:, 4].copy(),
                    dissipation=diag[:, 5].copy(), volume=diag[:, 2].copy(), vmax=diag[:, 6].copy(),
                    dt=diag[:, 1].copy(), snapshot_t=np.array([s[0] for s in snaps]),
-                   snapshot_h=np.array([s[1] for s in snaps]), snapshot_v=np.array([s[2] for s in snaps]),
-                   status=status, params=params, stats=dict(stats), path=None if path is None else str(path))
+                   snapshot_h=np.array([s[1]["h"] for s in snaps]), snapshot_v=np.array([s[1]["v"] for s in snaps]),
+                   status=status, params=params, stats=dict(stats), path=None if path is None else str(path),
+                   material=model.material, parameters={**model.parameters, "Oh": float(Oh)})
 
     def to_dict(self) -> dict:
         """Summary (JSON-friendly)."""
@@ -103,7 +108,7 @@ class EvolutionResult:
         from ..materials import material_from_dict
         from ._hdf5 import write_dataset, write_header
 
-        mat = material_from_dict(dict(self.params["material"]))
+        mat = material_from_dict(dict(self.params["material"]), allow_import=False)
         with h5py.File(path, "w") as f:
             write_header(f, _KIND, material=mat, params={k: v for k, v in self.params.items() if k != "material"})
             f.attrs["status"] = str(self.status)
@@ -124,28 +129,38 @@ class EvolutionResult:
                 write_dataset(d, name, cols[name], "see evolve()")
 
     @classmethod
-    def from_hdf5(cls, path) -> "EvolutionResult":
-        """Read a file written by :func:`evolve` or :meth:`to_hdf5`."""
+    def _read(cls, f, path) -> "EvolutionResult":
+        """Read a file written by :func:`evolve` or :meth:`to_hdf5` (``from_hdf5`` opens it)."""
         from ..errors import CheckpointError
-        from ._hdf5 import open_result, read_material
+        from ._hdf5 import read_material
 
-        with open_result(path, _KIND) as f:
-            try:
-                mat = read_material(f)
-                params = {k: (f.attrs[k].item() if hasattr(f.attrs[k], "item") else f.attrs[k])
-                          for k in ("alpha", "prestretch", "Oh", "length", "n", "boundary")}
-                params["material"] = mat.to_dict()
-                d = {k: np.array(f["diagnostics"][k]) for k in _DIAG}
-                g = f["snapshots"]
-                st, sh, sv = np.array(g["t"]), np.array(g["h"]), np.array(g["v"])
-                status = f.attrs.get("status")
-                stats = json.loads(f.attrs["stats"]) if "stats" in f.attrs else {}
-                zc, zf = np.array(f["z_cells"]), np.array(f["z_faces"])
-            except KeyError as exc:
-                raise CheckpointError(f"{path}: corrupt evolution file (missing {exc})") from None
+        try:
+            mat = read_material(f)
+            params = {k: (f.attrs[k].item() if hasattr(f.attrs[k], "item") else f.attrs[k])
+                      for k in ("alpha", "prestretch", "Oh", "length", "n", "boundary")}
+            params["boundary"] = params["boundary"].decode() if isinstance(params["boundary"], bytes) \
+                else str(params["boundary"])
+            params["material"] = mat.to_dict()
+            d = {k: np.array(f["diagnostics"][k]) for k in _DIAG}
+            g = f["snapshots"]
+            st, sh, sv = np.array(g["t"]), np.array(g["h"]), np.array(g["v"])
+            status = f.attrs.get("status")
+            stats = json.loads(f.attrs["stats"]) if "stats" in f.attrs else {}
+            zc, zf = np.array(f["z_cells"]), np.array(f["z_faces"])
+        except KeyError as exc:
+            raise CheckpointError(f"{path}: corrupt evolution file (missing {exc})") from None
+        except OSError as exc:
+            raise CheckpointError(f"{path}: unreadable evolution data ({exc})") from None
         if sh.shape[0] == 0:
             raise CheckpointError(f"{path}: evolution file holds no snapshot")
+        n = len(d["t"])
+        if any(len(v) != n for v in d.values()) or sh.shape[1:] != zc.shape or sv.shape[1:] != zf.shape \
+                or len(st) != sh.shape[0]:
+            raise CheckpointError(f"{path}: evolution arrays have inconsistent shapes")
+        if np.any(np.diff(d["t"]) < 0) or np.any(np.diff(st) < 0):
+            raise CheckpointError(f"{path}: recorded times are not increasing")
         return cls(z=zc, h=sh[-1], z_faces=zf, v=sv[-1], t=d["t"], free_energy=d["free_energy"],
                    kinetic=d["kinetic"], dissipation=d["dissipation"], volume=d["volume"], vmax=d["vmax"],
                    dt=d["dt"], snapshot_t=st, snapshot_h=sh, snapshot_v=sv,
-                   status=None if status is None else str(status), params=params, stats=stats, path=str(path))
+                   status=None if status is None else str(status), params=params, stats=stats, path=str(path),
+                   material=mat, parameters={k: v for k, v in params.items() if k != "material"})

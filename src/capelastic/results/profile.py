@@ -18,11 +18,14 @@ from __future__ import annotations
 import json
 import math
 
+import attrs
 import numpy as np
 
-from ._hdf5 import open_result, read_material, write_dataset, write_header
+from ..errors import CheckpointError
+from ._hdf5 import write_dataset
+from .base import Result
 
-_ARRAYS = ("kinds", "prm", "tt", "z0", "zlo", "V0", "hend", "ch", "cz", "cZ", "cV", "ext_lo", "ext_hi")
+_ARRAYS = ("kinds", "prm", "tt", "z0", "zlo", "V0", "hend", "ch", "cz", "cZ", "cV", "ext_lo", "ext_hi", "qd")
 _SCALARS = ("z_lo", "z_hi", "V_total", "h_m", "n", "n_gauss", "error_estimate", "pbar", "Tbar")
 
 
@@ -42,26 +45,38 @@ class _Constant(float):
         return (float, (float(self),))
 
 
-class Profile:
-    """Equilibrium profile (see module docstring).  Built by the solvers, not by hand."""
+@attrs.define(eq=False, init=False, slots=False)
+class Profile(Result):
+    """Equilibrium profile (see module docstring).  Built by the solvers, not by hand.
+
+    Attributes
+    ----------
+    kind : str
+        ``"periodic"``, ``"front"`` or ``"bead"``.
+    data : dict
+        The panels (Chebyshev series in the singularity-adapted variables) and constants.
+    model : SlenderModel
+        The model it belongs to (not written to files: rebuilt from the parameters).
+    """
+
+    KIND = "profile"
+
+    kind: str
+    data: dict
+    model: object
 
     def __init__(self, model, kind: str, data: dict):
-        self.model = model
-        self.kind = kind
-        self.data = data
-        self._k = model.kernels("profile")
-        from ..solvers.profiles import _quad_data
+        from ..numerics import quadrature as Q
 
-        self._qd = _quad_data(model, data["n_gauss"])
+        self.__attrs_init__(kind=kind, data=data, model=model, parameters=model.parameters, material=model.material)
+        self._Q = Q
+        self._kt = model.kernel_table(Q.LAYOUT, "profile")
+        self._qd = data["qd"]
 
     # ------------------------------------------------------------------ basic numbers
     @property
     def alpha(self) -> float:
         return self.model.alpha
-
-    @property
-    def material(self):
-        return self.model.material
 
     @property
     def pbar(self) -> float:
@@ -106,13 +121,18 @@ class Profile:
     def sphericity(self) -> float:
         r"""Sphericity :math:`\kappa h_{max}/2` at the top (1 for a sphere, 1/2 for a cylinder).
 
-        At a turning point :math:`h'' = F'(h_{max})/(2h_{max})`, so
-        :math:`\kappa h_{max}/2 = (2 - F'(h_{max}))/4` exactly.
+        At a turning point :math:`h'' = F'(h_{max})/a(h_{max})` (surface density
+        :math:`a(h)\sqrt{1+h'^2}`), so :math:`\kappa h_{max}/2 = (1 - h_{max}F'/a)/2` exactly
+        (:math:`(2 - F')/4` for the paper's :math:`a = 2h`).
         """
         hi = self.data["hi"]
         if hi[0] == "cluster" and hi[2] == -math.inf:
             return 0.5
-        return (2.0 - self._k._F1(self.h_max, self.data["pbar"], self.model.par)) / 4.0
+        hm = self.h_max
+        par = self.model.par
+        F1 = self._Q._F1(hm, self.data["pbar"], self._kt, par)
+        a = self.model.kernels("profile").A(hm, par)
+        return 0.5 * (1.0 - hm * F1 / a)
 
     @property
     def volume(self) -> float:
@@ -135,9 +155,9 @@ class Profile:
     def _rising(self, zz):
         d = self.data
         zz = np.clip(np.asarray(zz, dtype=float), d["z_lo"], d["z_hi"])
-        return self._k.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"], d["zlo"],
+        return self._Q.eval_profile(np.ascontiguousarray(zz.ravel()), d["kinds"], d["prm"], d["tt"], d["z0"], d["zlo"],
                                     d["ch"], d["cZ"], d["cz"], d["n"], d["ext_lo"], d["ext_hi"], self.data["pbar"],
-                                    self.model.par, self._qd)
+                                    self._kt, self.model.par, self._qd)
 
     def _fold(self, z):
         """Map z onto the rising branch: (z on branch, sign of h')."""
@@ -174,9 +194,9 @@ class Profile:
     def _z_of_rising(self, hq):
         d = self.data
         qd = self._qd
-        return self._k.z_of_h(np.ascontiguousarray(np.asarray(hq, dtype=float).ravel()), d["kinds"], d["prm"],
+        return self._Q.z_of_h(np.ascontiguousarray(np.asarray(hq, dtype=float).ravel()), d["kinds"], d["prm"],
                               d["tt"], d["hend"], d["z0"], d["cZ"], d["n"], d["ext_lo"], d["ext_hi"], self.data["pbar"],
-                              self.model.par, qd)
+                              self._kt, self.model.par, qd)
 
     def z_of(self, h, branch: str = "rising"):
         """Position z(h) on a monotone branch: ``"rising"`` (h' > 0) or ``"falling"`` (mirror image).
@@ -199,13 +219,13 @@ class Profile:
     def T(self, z):
         """Tension evaluated from the profile itself, ``nd_T`` with h, h' of the profile (constant)."""
         H, HZ, HZZ = self._eval(z)
-        T, _ = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.data["pbar"], self.model.par)
+        T, _ = self._Q.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.data["pbar"], self._kt, self.model.par)
         return T.reshape(np.shape(z))
 
     def pbar_of(self, z):
         """Pressure evaluated from the profile itself, ``nd_P`` with h, h', h'' (constant)."""
         H, HZ, HZZ = self._eval(z)
-        _, Pz = self._k.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.data["pbar"], self.model.par)
+        _, Pz = self._Q.tension_pressure(H.ravel(), HZ.ravel(), HZZ.ravel(), self.data["pbar"], self._kt, self.model.par)
         return Pz.reshape(np.shape(z))
 
     # ``pbar(z)`` in the issue's wording; pbar is also the constant, so offer both names
@@ -273,40 +293,110 @@ class Profile:
         ax.set_aspect("equal", adjustable="datalim")
         return fig, ax
 
-    def to_hdf5(self, path, n_sample: int = 1001) -> None:
-        """Write the profile (panels, constants, a sampled table, provenance) to HDF5."""
-        import h5py
-
+    def _write(self, g) -> None:
         d = self.data
-        with h5py.File(path, "w") as f:
-            params = {"alpha": self.alpha, "prestretch": self.model.prestretch, "profile_kind": self.kind,
-                      "pbar": float(self.pbar), "Tbar": self.Tbar, "h_min": self.h_min, "h_max": self.h_max,
-                      "sphericity": self.sphericity, "error_estimate": self.error_estimate,
-                      "ends": json.dumps({"lo": list(d["lo"]), "hi": list(d["hi"])})}
-            if self.kind == "periodic":
-                params.update(wavelength=self.wavelength, volume=self.volume)
-            write_header(f, "profile", material=self.material, params=params)
-            g = f.create_group("panels")
-            for k in _ARRAYS:
-                g.create_dataset(k, data=d[k])
-            for k in _SCALARS:
-                g.attrs[k] = d[k]
-            z, h = self.sample(n_sample)
-            write_dataset(f, "z", z, "h0", "axial position (current configuration)")
-            write_dataset(f, "h", h, "h0", "radius of the thread")
+        self._write_common(g)
+        g.attrs["profile_kind"] = self.kind
+        g.attrs["energy"] = json.dumps(_energy_record(self.model))
+        for k in ("pbar", "Tbar", "h_min", "h_max", "sphericity", "error_estimate"):
+            g.attrs[k] = float(getattr(self, k))
+        g.attrs["ends"] = json.dumps({"lo": list(d["lo"]), "hi": list(d["hi"])})
+        if self.kind == "periodic":
+            g.attrs["wavelength"] = self.wavelength
+            g.attrs["volume"] = self.volume
+        p = g.create_group("panels")
+        for k in _ARRAYS:
+            p.create_dataset(k, data=d[k], fletcher32=True, chunks=True)
+        for k in _SCALARS:
+            p.attrs[k] = d[k]
+        z, h = self.sample(1001)
+        write_dataset(g, "z", z, "h0", "axial position (current configuration)")
+        write_dataset(g, "h", h, "h0", "radius of the thread")
 
     @classmethod
-    def from_hdf5(cls, path) -> "Profile":
+    def _read(cls, g, path) -> "Profile":
         from ..models import SlenderModel
 
-        with open_result(path, "profile") as f:
-            model = SlenderModel(read_material(f), alpha=float(f.attrs["alpha"]), prestretch=float(f.attrs["prestretch"]))
-            g = f["panels"]
-            data = {k: np.array(g[k]) for k in _ARRAYS}
+        try:
+            params = json.loads(g.attrs["parameters"])
+            model = SlenderModel(_energy_from_record(json.loads(g.attrs["energy"]), g), alpha=params["alpha"],
+                                 prestretch=params.get("prestretch", 1.0))
+            p = g["panels"]
+            data = {k: np.array(p[k]) for k in _ARRAYS}
             for k in _SCALARS:
-                v = g.attrs[k]
+                v = p.attrs[k]
                 data[k] = int(v) if k in ("n", "n_gauss") else float(v)
-            ends = json.loads(f.attrs["ends"])
+            ends = json.loads(g.attrs["ends"])
             data["lo"], data["hi"] = tuple(ends["lo"]), tuple(ends["hi"])
-            kind = str(f.attrs["profile_kind"])
-        return cls(model, kind, data)
+            kind = str(g.attrs["profile_kind"])
+        except (KeyError, ValueError, TypeError, json.JSONDecodeError) as exc:
+            raise CheckpointError(f"{path}: corrupt profile file ({type(exc).__name__}: {exc})") from None
+        _validate_panels(data, kind, path)
+        prof = cls(model, kind, data)
+        prof.provenance = {k[len("computed_"):]: v for k, v in g.attrs.items() if k.startswith("computed_")}
+        return prof
+
+
+def _energy_record(model) -> list:
+    """The energy's terms as records: surface terms by class and parameters, the elastic by material."""
+    out = []
+    for t in model.energy.terms:
+        if hasattr(t, "material"):
+            out.append({"term": "elastic"})
+        else:
+            out.append({"term": f"{type(t).__module__}:{type(t).__qualname__}", **t.parameters})
+    return out
+
+
+def _energy_from_record(rec, g):
+    """Rebuild the energy of :func:`_energy_record` (classes looked up, never evaluated)."""
+    import importlib
+    import sys
+
+    from ..energies import ElasticEnergy, Energy, SurfaceEnergy, TotalEnergy
+    from ._hdf5 import read_material
+
+    terms = []
+    for r in rec:
+        r = dict(r)
+        kind = r.pop("term")
+        if kind == "elastic":
+            terms.append(ElasticEnergy(read_material(g)))
+            continue
+        mod, _, qual = kind.partition(":")
+        if kind == f"{SurfaceEnergy.__module__}:{SurfaceEnergy.__qualname__}":
+            cls = SurfaceEnergy
+        elif mod in sys.modules:
+            cls = importlib.import_module(mod)
+            for part in qual.split("."):
+                cls = getattr(cls, part)
+        else:
+            raise CheckpointError(f"energy term {kind!r} is not defined in this process: import {mod} first")
+        if not (isinstance(cls, type) and issubclass(cls, Energy)):
+            raise CheckpointError(f"energy term {kind!r} is not a capelastic Energy")
+        terms.append(cls(**{k: float(v) for k, v in r.items()}))
+    return TotalEnergy(tuple(terms))
+
+
+def _validate_panels(d: dict, kind: str, path) -> None:
+    """Shapes and ranges of panel data read from a file, checked before compiled code sees them."""
+    if kind not in ("periodic", "front", "bead"):
+        raise CheckpointError(f"{path}: unknown profile kind {kind!r}")
+    n, ng = d["n"], d["n_gauss"]
+    npan = d["kinds"].shape[0] if d["kinds"].ndim == 1 else -1
+    shapes = {"kinds": (npan,), "prm": (npan, 4), "tt": (npan, 2), "z0": (npan,), "zlo": (npan,), "V0": (npan,),
+              "hend": (npan, 2), "ch": (npan, n), "cz": (npan, n), "cZ": (npan, n + 1), "cV": (npan, n + 1),
+              "ext_lo": (8,), "ext_hi": (8,), "qd": (3 + 2 * ng,)}
+    if not (2 <= n <= 200 and 2 <= ng <= 200 and npan >= 1):
+        raise CheckpointError(f"{path}: panel sizes n={n}, n_gauss={ng}, panels={npan} out of range")
+    for k, shp in shapes.items():
+        if d[k].shape != shp:
+            raise CheckpointError(f"{path}: panel array {k} has shape {d[k].shape}, expected {shp}")
+        if k != "qd" and d[k].dtype.kind == "f" and not np.all(np.isfinite(d[k][np.isfinite(d[k]) | ~np.isinf(d[k])])):
+            raise CheckpointError(f"{path}: panel array {k} holds NaN")
+    if not set(np.unique(d["kinds"])) <= {0, 1, 2, 3, 4}:
+        raise CheckpointError(f"{path}: unknown panel kinds {sorted(set(np.unique(d['kinds'])))}")
+    if int(d["qd"][0]) != ng:
+        raise CheckpointError(f"{path}: quadrature table of {d['qd'][0]} nodes, n_gauss={ng}")
+    if not np.all(np.diff(d["zlo"][np.isfinite(d["zlo"])]) >= 0):
+        raise CheckpointError(f"{path}: panels are not ordered in z")

@@ -1,0 +1,440 @@
+r"""The slender (one-dimensional) model of an elastocapillary thread.
+
+From the total energy (surface + elastic) sympy derives, for any material and any surface energy of
+the form :math:`a(h)\sqrt{1+h'^2}` per unit length (:math:`a = 2\gamma h` for a constant surface
+tension):
+
+* the line energy :math:`w(h) = h^2 W(\lambda = h^{-2})` (``eq:wh``),
+* the Lagrangian :math:`\mathcal L = S(h, h') + E(h) - \bar p h^2` with the surface density
+  :math:`S` and :math:`E(h) = [w(h) + \tfrac32 h^2]/\alpha`,
+* the Euler-Lagrange pressure equation (``EL``, ``nd_P``) and the Beltrami tension
+  :math:`\bar T = \mathcal L - h'\partial\mathcal L/\partial h'` (``T``, ``nd_T``),
+* the uniform-state pressure :math:`P(h) = (a' + E')/(2h)` and tension :math:`T_u = a + E - Ph^2`
+  (``eq_P``, ``eq_T``) and the spinodal function
+  :math:`\alpha_s(h) = -(h w'' - w')/(h a'' - a')` (:math:`(h w'' - w')/2` for :math:`a = 2h`),
+* the semi-discrete dynamics (``eq:mass``, ``eq:momentum``) on a staggered grid: the cell
+  pressures from the discrete free energy, the viscous force from the discrete Rayleigh
+  dissipation function :math:`\tfrac32\mathrm{Oh}\,h^2 v'^2` (Trouton viscosity :math:`3\eta`), the
+  conservative mass flux and the kinetic head, with their exact Jacobians.
+
+Pressure convention (the paper's, for every material): :math:`\bar p = p h_0/\gamma + 3/(2\alpha)`,
+i.e. the elastic energy carries the offset :math:`\tfrac32 h^2/\alpha`.  Then for neo-Hookean
+:math:`P(h) = 1/h + (2h^2 - 1/(2h^4))/\alpha` and :math:`T_u(h) = h + (h^{-2} - h^4)/\alpha`.
+
+The model never imports a solver: solvers ask it for kernel modules (:meth:`SlenderModel.kernels`,
+kinds ``"uniform"``, ``"profile"``, ``"dynamics"``) and it derives and compiles only what is asked
+for.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+
+import numpy as np
+import sympy as sp
+
+from .. import codegen
+from ..errors import AdmissibilityError, NoSolutionError
+from ..materials import I1, I2
+from .base import Model, Physics, finite
+
+h, hp, hpp = sp.symbols("h hp hpp", real=True)
+alpha_s_ = sp.Symbol("alpha", positive=True)
+pbar_, T_ = sp.symbols("pbar T", real=True)
+#: Symbols of the semi-discrete dynamics: cell values A = h^2 (left-left, left, centre, right, wall),
+#: face velocities (minus, centre, plus / left, right), grid spacing, Ohnesorge number.
+AL_, AC_, AR_, AB_ = sp.symbols("AL AC AR AB", positive=True)
+hL_, hC_, hR_, hB_ = sp.symbols("hL hC hR hB", positive=True)
+vm_, v0_, vp_ = sp.symbols("vm v0 vp", real=True)
+dz_, Oh_ = sp.symbols("dz Oh", positive=True)
+g_ = sp.Symbol("g", real=True)
+
+#: Bounds of the radius range explored by scans (outside: no thread of interest).
+H_MIN, H_MAX = 1e-6, 1e6
+
+
+class SlenderPhysics(Physics):
+    """The slender model's symbolic derivations (shared by every model of one energy structure)."""
+
+    # ------------------------------------------------------------------ energy densities
+    @cached_property
+    def w_expr(self) -> sp.Expr:
+        """Line energy w(h) in units of mu h0^2."""
+        self.note("w")
+        return self.energy.elastic.line_energy(h)
+
+    @cached_property
+    def E_expr(self) -> sp.Expr:
+        r"""Elastic part of the Lagrangian with the paper's pressure offset, :math:`(w + 3h^2/2)/\alpha`."""
+        self.note("E")
+        return (self.w_expr + sp.Rational(3, 2) * h**2) / alpha_s_
+
+    @cached_property
+    def surface_expr(self) -> sp.Expr:
+        """Surface density S(h, h') per unit length (all surface terms of the energy)."""
+        return sp.sympify(sum((t.slender_density(h, hp, alpha_s_) for t in self.energy.terms
+                               if not hasattr(t, "material")), sp.S.Zero))
+
+    @cached_property
+    def surface_a(self):
+        r""":math:`a(h)` with :math:`S = a(h)\sqrt{1+h'^2}`, or None if S is not of that form (then
+        the profile quadrature does not apply; the dynamics still do)."""
+        a = sp.simplify(self.surface_expr / sp.sqrt(1 + hp**2))
+        if a.has(hp):
+            return None
+        return a
+
+    @cached_property
+    def lagrangian(self) -> sp.Expr:
+        r""":math:`\mathcal L(h, h') = S(h, h') + E(h) - \bar p h^2`."""
+        self.note("lagrangian")
+        return self.surface_expr + self.E_expr - pbar_ * h**2
+
+    @cached_property
+    def pressure_expr(self) -> sp.Expr:
+        r"""Euler-Lagrange equation solved for :math:`\bar p(h, h', h'')` (``EL``/``nd_P``)."""
+        self.note("pressure")
+        L = self.lagrangian
+        dLdhp = sp.diff(L, hp)
+        ddz = sp.diff(dLdhp, h) * hp + sp.diff(dLdhp, hp) * hpp
+        el = sp.expand(sp.diff(L, h) - ddz)
+        # el is linear in pbar: el = A + B pbar  ->  pbar = -A / B
+        B = el.coeff(pbar_)
+        A = (el - B * pbar_).expand()
+        return sp.together(sp.factor_terms(-A / B))
+
+    @cached_property
+    def tension_expr(self) -> sp.Expr:
+        r"""Beltrami first integral :math:`\bar T(h, h'; \bar p)` (``T``/``nd_T``)."""
+        self.note("tension")
+        L = self.lagrangian
+        return sp.together(L - hp * sp.diff(L, hp))
+
+    @cached_property
+    def uniform_pressure_expr(self) -> sp.Expr:
+        """P(h): pressure of a uniform cylinder of radius h (``eq_P``)."""
+        self.note("uniform_pressure")
+        e = self.pressure_expr.subs({hp: 0, hpp: 0})
+        return sp.cancel(e) if self._rational else e
+
+    @cached_property
+    def uniform_tension_expr(self) -> sp.Expr:
+        """T_u(h): tension of a uniform cylinder of radius h (``eq_T``)."""
+        self.note("uniform_tension")
+        e = self.tension_expr.subs(hp, 0).subs(pbar_, self.uniform_pressure_expr)
+        return sp.cancel(e) if self._rational else e
+
+    @cached_property
+    def spinodal_expr(self) -> sp.Expr:
+        r"""Spinodal function :math:`\alpha_s(h)`: the uniform cylinder of radius h is long-wave
+        unstable iff :math:`\alpha > \alpha_s(h)`, i.e. iff :math:`P'(h) < 0`.
+
+        With :math:`P = P_s + P_e/\alpha` (surface and elastic parts),
+        :math:`\alpha_s = -P_e'/P_s' = -(h w'' - w')/(h a'' - a')`; :math:`(h w'' - w')/2` for the
+        constant surface tension of the paper.  Built from w directly (alpha-free, no cancellation);
+        equals :math:`\alpha(1 - T_u'(h))` for :math:`a = 2h`, which the tests check as an
+        independent route.
+        """
+        self.note("spinodal")
+        w = self.w_expr
+        num = h * sp.diff(w, h, 2) - sp.diff(w, h)
+        a = self.surface_a if self.surface_a is not None else self.surface_expr.subs(hp, 0)
+        den = h * sp.diff(a, h, 2) - sp.diff(a, h)
+        e = -num / den
+        return sp.cancel(e) if self._rational else e
+
+    @cached_property
+    def _rational(self) -> bool:
+        # Rational line energies (neo-Hookean, Mooney-Rivlin) are simplified exactly by cancel();
+        # others (Gent's log) are left as derived: simplify() costs seconds and gains nothing.
+        syms = (h, *self.energy.elastic.material.parameter_symbols, *self.energy.parameter_symbols)
+        return self.w_expr.is_rational_function(*syms) and self.surface_expr.subs(hp, 0).is_rational_function(*syms)
+
+    @cached_property
+    def domain_expr(self):
+        """Admissibility constraint g(h) > 0 along the slender deformation (None: everywhere)."""
+        g = self.energy.elastic.material.domain_expr()
+        if g is None:
+            return None
+        lam = 1 / h**2
+        return g.subs({I1: lam**2 + 2 / lam, I2: 2 * lam + 1 / lam**2})
+
+    def g_expr(self):
+        return self.domain_expr if self.domain_expr is not None else sp.Float(1.0)
+
+    # ------------------------------------------------------------------ linearisation (dispersion)
+    @cached_property
+    def curvature_coefficient_expr(self) -> sp.Expr:
+        r""":math:`c(h) = \partial\bar p/\partial h''` at a uniform state (-1 for the paper's surface)."""
+        return sp.simplify(sp.diff(self.pressure_expr, hpp).subs({hp: 0, hpp: 0}))
+
+    @cached_property
+    def dissipation_density(self) -> sp.Expr:
+        r"""Rayleigh dissipation function per unit length, :math:`\tfrac32\mathrm{Oh}\,A\,v'^2`
+        (Trouton's extensional viscosity :math:`3\eta` of a thread; ``eq:momentum``), in terms of
+        :math:`A = h^2` (``AC``) and :math:`v' = g`."""
+        return sp.Rational(3, 2) * Oh_ * AC_ * g_**2
+
+    @cached_property
+    def trouton_coefficient(self) -> sp.Expr:
+        r"""Coefficient :math:`\beta` of the viscous term :math:`\beta\,\mathrm{Oh}(A v')'/A` (3)."""
+        return sp.simplify(sp.diff(self.dissipation_density, g_, 2) / (AC_ * Oh_))
+
+    # ------------------------------------------------------------------ semi-discrete dynamics
+    def _s(self, a, b):
+        return self.surface_expr.subs({h: a, hp: b}, simultaneous=True)
+
+    @cached_property
+    def cell_pressure(self) -> tuple:
+        r"""Cell pressures :math:`\bar p_i = \Delta z^{-1}\partial\mathcal F_d/\partial A_i` of the discrete
+        free energy :math:`\mathcal F_d = \Delta z[\sum_i E(h_i) + \sum_j S(\bar h_j, (h_j - h_{j-1})/\Delta z)]`,
+        interior (neighbours hL, hR) and next to the wall h = h_b (hB, at half a cell), as functions of
+        the radii (the grid computes each :math:`h_i = \sqrt{A_i}` once)."""
+        self.note("dynamics")
+        E1 = sp.diff(self.E_expr, h).subs(h, hC_)
+        left = sp.diff(self._s((hL_ + hC_) / 2, (hC_ - hL_) / dz_), hC_)
+        right = sp.diff(self._s((hC_ + hR_) / 2, (hR_ - hC_) / dz_), hC_)
+        wall = sp.diff(self._s((hC_ + hB_) / 2, 2 * (hB_ - hC_) / dz_) / 2, hC_)
+        interior = (left + right + E1) / (2 * hC_)
+        at_wall = (left + wall + E1) / (2 * hC_)
+        return interior, at_wall
+
+    @staticmethod
+    def d_dA(expr, hs) -> sp.Expr:
+        """Derivative with respect to :math:`A = h^2` of an expression of the radius ``hs``."""
+        return sp.diff(expr, hs) / (2 * hs)
+
+    @cached_property
+    def face_force(self) -> sp.Expr:
+        r"""Advection and viscous force at face j (velocities vm, v0, vp; cells AL = left, AR = right):
+        :math:`-(k_r - k_l)/\Delta z - (A_f\Delta z)^{-1}\partial D_d/\partial v_j` with the kinetic
+        head :math:`k_i = (v_i^2 + v_{i+1}^2)/4` and the discrete dissipation function
+        :math:`D_d = \Delta z\sum_i \phi(A_i, (v_{i+1} - v_i)/\Delta z)`."""
+        phi = self.dissipation_density
+        Af = (AL_ + AR_) / 2
+        Dd = dz_ * (phi.subs({AC_: AL_, g_: (v0_ - vm_) / dz_}, simultaneous=True)
+                    + phi.subs({AC_: AR_, g_: (vp_ - v0_) / dz_}, simultaneous=True))
+        adv = -((v0_**2 + vp_**2) / 4 - (vm_**2 + v0_**2) / 4) / dz_
+        return adv - sp.diff(Dd, v0_) / (Af * dz_)
+
+    @cached_property
+    def cell_flux(self) -> sp.Expr:
+        r"""Mass balance of cell i: :math:`\dot A_i = -(F_{i+1} - F_i)/\Delta z`, :math:`F_j = \bar A_j v_j`
+        (``eq:mass``; velocities vm = left face, vp = right face)."""
+        return -((AC_ + AR_) / 2 * vp_ - (AL_ + AC_) / 2 * vm_) / dz_
+
+
+# ============================================================================ kernel kinds
+def _build_uniform(ph: SlenderPhysics):
+    P = ph.uniform_pressure_expr
+    a_s = ph.spinodal_expr
+    K = codegen.Kernel
+    return [
+        K("P", P, (h,)),
+        K("dP", sp.diff(P, h), (h,)),
+        K("Tu", ph.uniform_tension_expr, (h,)),
+        K("alpha_s", a_s, (h,)),
+        K("dalpha_s", sp.diff(a_s, h), (h,)),
+        K("g", ph.g_expr(), (h,)),
+    ]
+
+
+def _build_profile(ph: SlenderPhysics):
+    a = ph.surface_a
+    if a is None:
+        raise NoSolutionError(
+            f"the surface energy S(h, h') = {ph.surface_expr} is not of the form a(h) sqrt(1 + h'^2): the slender "
+            "profile quadrature needs h'^2 as a function of h from the tension integral")
+    U = a + ph.E_expr
+    K = codegen.Kernel
+    return [
+        K("U0", U, (h,)),
+        K("U1", sp.diff(U, h), (h,)),
+        K("U2", sp.diff(U, h, 2), (h,)),
+        K("U3", sp.diff(U, h, 3), (h,)),
+        K("A", a, (h,)),
+        K("A1", sp.diff(a, h), (h,)),
+        K("TP", (ph.tension_expr, ph.pressure_expr), (h, hp, hpp, pbar_)),
+    ]
+
+
+def _build_dynamics(ph: SlenderPhysics):
+    # array kernels: one call per sweep over the grid; dz and Oh are run-time parameters appended to par
+    pc, pw = ph.cell_pressure
+    ff = ph.face_force
+    fl = ph.cell_flux
+    K = codegen.Kernel
+    w_true = ph.w_expr / alpha_s_  # the elastic energy itself, without the pressure offset
+    face_surf = ph._s((sp.sqrt(AL_) + sp.sqrt(AR_)) / 2, (sp.sqrt(AR_) - sp.sqrt(AL_)) / dz_)
+    wall_surf = ph._s((sp.sqrt(AL_) + sp.sqrt(AB_)) / 2, 2 * (sp.sqrt(AB_) - sp.sqrt(AL_)) / dz_) / 2
+    diss = 2 * ph.dissipation_density.subs(g_, (vp_ - vm_) / dz_)  # rate = 2 D
+    dA = ph.d_dA
+    kernels = [
+        K("pc0", (pc,), (hL_, hC_, hR_), True),
+        K("pc", (pc, dA(pc, hL_), dA(pc, hC_), dA(pc, hR_)), (hL_, hC_, hR_), True),
+        K("pw0", (pw,), (hL_, hC_, hB_), True),
+        K("pw", (pw, dA(pw, hL_), dA(pw, hC_)), (hL_, hC_, hB_), True),
+        K("force0", (ff,), (AL_, AR_, vm_, v0_, vp_), True),
+        K("force", (ff, sp.diff(ff, AL_), sp.diff(ff, AR_), sp.diff(ff, vm_), sp.diff(ff, v0_), sp.diff(ff, vp_)),
+          (AL_, AR_, vm_, v0_, vp_), True),
+        K("flux0", (fl,), (AL_, AC_, AR_, vm_, vp_), True),
+        K("flux", (fl, sp.diff(fl, AL_), sp.diff(fl, AC_), sp.diff(fl, AR_), sp.diff(fl, vm_), sp.diff(fl, vp_)),
+          (AL_, AC_, AR_, vm_, vp_), True),
+        K("e_cell", (w_true.subs(h, sp.sqrt(AC_)),), (AC_,), True),
+        K("e_face", (face_surf,), (AL_, AR_), True),
+        K("e_wall", (wall_surf,), (AL_, AB_), True),
+        K("diss", (diss,), (AC_, vm_, vp_), True),
+    ]
+    return kernels, (dz_, Oh_)
+
+
+# ============================================================================ the model
+class SlenderModel(Model):
+    r"""Slender elastocapillary thread :math:`h(z)` (paper, section "Slender formulation").
+
+    Parameters
+    ----------
+    material : Material or Energy
+        A material (the energy is then ``SurfaceEnergy() + ElasticEnergy(material)``, the paper's
+        ``eq:energy``) or a total energy built from terms (e.g. another surface energy).
+    alpha : float
+        Elastocapillary number :math:`\alpha = \gamma_0/(\mu h_0)`, ``0 < alpha < inf``.
+    prestretch : float
+        Axial pre-stretch :math:`\lambda_0` of the base state, uniform radius
+        :math:`h_b = \lambda_0^{-1/2}` (used by the dynamics; 1 is the stress-free cylinder).
+
+    Notes
+    -----
+    Units: lengths :math:`h_0`, stresses :math:`\gamma_0/h_0`, tension :math:`\gamma_0 h_0` (times
+    :math:`\pi`), time :math:`\sqrt{\rho h_0^3/\gamma_0}`.
+
+    Solvers are reached through the shorthands (``model.coexistence()``, ``model.bead(p)``,
+    ``model.selected_state(Oh)``, ``model.evolve(...)``, ...) that :mod:`capelastic` attaches, or
+    directly in :mod:`capelastic.solvers.slender`.
+    """
+
+    EXTRA_PARAMETERS = {"prestretch": 1.0}
+    KERNEL_KINDS = {"uniform": _build_uniform, "profile": _build_profile, "dynamics": _build_dynamics}
+    SHAPED_BY = ("capelastic.models.slender", "capelastic.models.base", "capelastic.energies._energy",
+                 "capelastic.materials._base", "capelastic.materials._laws")
+    PHYSICS = SlenderPhysics
+    NAME = "slender"
+
+    def __init__(self, material, alpha: float, prestretch: float = 1.0):
+        super().__init__(material, alpha, prestretch=finite("prestretch", prestretch, 0.0))
+        self._check_base_state()
+
+    # ------------------------------------------------------------------ derived physics (sympy)
+    @property
+    def base_radius(self) -> float:
+        """Radius of the uniform base state, :math:`h_b = \\lambda_0^{-1/2}`."""
+        return self.prestretch ** -0.5
+
+    def __getattr__(self, name):
+        # the symbolic derivations live on the shared physics object
+        if name in _PHYSICS_ATTRS:
+            return getattr(self.__dict__["physics"], name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    # ------------------------------------------------------------------ admissibility
+    def admissible_range(self) -> tuple[float, float]:
+        """Interval of radii (h_lo, h_hi) inside the material's domain (e.g. Gent locking); alpha-
+        independent, computed once per material."""
+        cache = self.physics.__dict__.setdefault("_ranges", {})
+        key = tuple(self.par[1:])
+        if key not in cache:
+            from scipy.optimize import brentq
+
+            k = self.kernels("uniform")
+            g = lambda x: k.g(x, self.par)  # noqa: E731
+            lo, hi = H_MIN, H_MAX
+            if g(1.0) <= 0:
+                raise AdmissibilityError("the reference state is outside the material's domain")
+            if not g(lo) > 0:
+                lo = brentq(lambda s: g(math.exp(s)), math.log(lo), 0.0, xtol=1e-15, rtol=1e-15)
+                lo = math.exp(lo) * (1 + 1e-14)
+            if not g(hi) > 0:
+                hi = brentq(lambda s: g(math.exp(s)), 0.0, math.log(hi), xtol=1e-15, rtol=1e-15)
+                hi = math.exp(hi) * (1 - 1e-14)
+            cache[key] = (lo, hi)
+        return cache[key]
+
+    def scan_range(self) -> tuple[float, float]:
+        """Radii where the uniform-state kernels are finite: inside the material's domain (1e-10 in
+        from a locking radius, where W is infinite) and where W does not overflow (exponential laws)."""
+        cache = self.physics.__dict__.setdefault("_scan_ranges", {})
+        key = tuple(self.par[1:])  # where W is finite does not depend on alpha
+        if key not in cache:
+            lo, hi = self.admissible_range() if self.material.domain_expr() is not None else (H_MIN, H_MAX)
+            lo, hi = max(lo * (1 + 1e-10), H_MIN), min(hi * (1 - 1e-10), H_MAX)
+            k = self.kernels("uniform")
+            ok = lambda x: all(math.isfinite(f(x, self.par)) for f in (k.alpha_s, k.P, k.Tu))  # noqa: E731
+            if not ok(lo):
+                grid = np.geomspace(lo, 1.0, 200)
+                lo = grid[np.argmax([ok(x) for x in grid])] * 1.05
+            if not ok(hi):
+                grid = np.geomspace(hi, 1.0, 200)
+                hi = grid[np.argmax([ok(x) for x in grid])] / 1.05
+            cache[key] = (float(lo), float(hi))
+        return cache[key]
+
+    def check_radius(self, hv: float, what: str = "h") -> None:
+        """Raise AdmissibilityError if the radius is outside the material's domain."""
+        if self.material.domain_expr() is None:
+            if not (hv > 0 and math.isfinite(hv)):
+                raise AdmissibilityError(f"{what}={hv!r} must be a positive finite radius")
+            return
+        lo, hi = self.admissible_range()
+        if not (lo < hv < hi):
+            raise AdmissibilityError(
+                f"{what}={hv!r} is beyond the stretch limit of {self.material!r}: admissible radii "
+                f"{lo:.6g} < h < {hi:.6g} (axial stretch 1/h^2 between {hi**-2:.6g} and {lo**-2:.6g})"
+            )
+
+    def _check_base_state(self):
+        if self.material.domain_expr() is not None and self.prestretch != 1.0:
+            self.check_radius(self.base_radius, "base radius prestretch^(-1/2)")
+
+    # ------------------------------------------------------------------ numbers (vectorised)
+    def _vec(self, name, x):
+        k = getattr(self.kernels("uniform"), name)
+        x = np.asarray(x, dtype=float)
+        if self.material.domain_expr() is not None:
+            for v in x.ravel():  # beyond locking the formulas are NaN or meaningless: refuse
+                self.check_radius(float(v))
+        return k(x, self.par)
+
+    def uniform_pressure(self, hv):
+        """P(h) of uniform cylinders (``eq_P``), array in, array out."""
+        return self._vec("P", hv)
+
+    def uniform_tension(self, hv):
+        """T_u(h) of uniform cylinders (``eq_T``), array in, array out."""
+        return self._vec("Tu", hv)
+
+    def spinodal(self, hv):
+        r""":math:`\alpha_s(h)`: the cylinder of radius h is unstable iff alpha > alpha_s(h)."""
+        return self._vec("alpha_s", hv)
+
+    # ------------------------------------------------------------------ linearisation
+    def linearisation(self) -> dict:
+        r"""Coefficients of the linearised dynamics about the base state :math:`h_b` (``eq:dispersion``):
+
+        :math:`\omega^2 + \beta\,\mathrm{Oh}\,q^2\omega = \tfrac{q^2 h_b}{2}\,[K + c\,q^2]` with
+        :math:`K = -P'(h_b)`, :math:`c = \partial\bar p/\partial h''` (-1 for the paper's surface
+        energy) and the Trouton coefficient :math:`\beta` (3).  Returns ``{"K", "c", "beta", "h_b"}``.
+        """
+        hb = self.base_radius
+        self.check_radius(hb, "base radius")
+        dP = float(self.kernels("uniform").dP(hb, self.par))
+        ph = self.physics
+        subs = {h: hb, **dict(zip(self.par_symbols, self.par))}
+        c = float(ph.curvature_coefficient_expr.subs(subs))
+        beta = float(ph.trouton_coefficient)
+        return {"K": -dP, "c": c, "beta": beta, "h_b": hb}
+
+
+_PHYSICS_ATTRS = {"w_expr", "E_expr", "surface_expr", "surface_a", "lagrangian", "pressure_expr", "tension_expr",
+                  "uniform_pressure_expr", "uniform_tension_expr", "spinodal_expr", "domain_expr", "_rational",
+                  "curvature_coefficient_expr", "dissipation_density", "trouton_coefficient"}

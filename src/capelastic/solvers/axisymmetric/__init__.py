@@ -1,0 +1,2 @@
+"""Solvers of the full axisymmetric model: linear stability (collocation and the exact relation),
+nonlinear equilibria."""

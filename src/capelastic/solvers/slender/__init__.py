@@ -1,0 +1,1 @@
+"""Solvers of the slender model: coexistence, profiles, selection, dispersion, time stepping."""

@@ -1,0 +1,268 @@
+r"""The phase map of the elastic Rayleigh-Plateau instability (the paper's Fig. 3).
+
+Curves, all functions of alpha for one material and Ohnesorge number:
+
+* COAS string :math:`h_1` and cylinder :math:`h_2` (``eq_P``, ``eq_T``; blue dashed) from the
+  critical point :math:`(\alpha_c, h_c)` (open circle) on;
+* the BOAS region (grey): bead radii :math:`h_{max}` of the solitary-bead family whose sphericity
+  :math:`\kappa h_{max}/2` exceeds 0.6;
+* the dynamically selected string :math:`h_{min}` and bead :math:`h_{max}` (orange) from the onset
+  :math:`\alpha_s(h_b)` (orange circles: the COAS pair there) on;
+* the large-alpha bead asymptote ``bead_asymp`` (black dashed);
+* markers: final states of slender time-stepped runs (periodic domain of a few fastest wavelengths,
+  random perturbation), string radius and the mean of the bead maxima.
+
+The selected states are computed through :func:`capelastic.sweeps.sweep` (joblib or dask).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+
+import attrs
+import numpy as np
+
+from ..errors import NoSolutionError
+from ..models import SlenderModel
+
+
+#: Time-stepped markers: white-noise amplitude, and the stop time in units of the linear growth
+#: time log(1/amplitude)/omega* (the pattern has saturated, coarsening has not begun).
+DYNAMICS_AMPLITUDE = 1e-3
+DYNAMICS_STOP_GROWTH_TIMES = 2.5
+
+
+def _boas_band(model: SlenderModel, threshold: float, n: int = 40):
+    """(R_lo, R_hi): range of bead radii on the solitary-bead family with sphericity > threshold."""
+    co = model.coexistence()
+    p_hi = float(model.uniform_pressure(co.spinodal[0]))
+    # bead pressures from just above coexistence (long cylinders) to the small-bead end
+    u = np.geomspace(1e-8, 1 - 1e-3, n)
+    R, S = [], []
+    for x in u:
+        try:
+            b = model.bead(co.pbar + (p_hi - co.pbar) * x)
+        except (NoSolutionError, ValueError):
+            continue
+        R.append(b.h_max)
+        S.append(b.sphericity)
+    R, S = np.array(R), np.array(S)
+    sel = S > threshold
+    if not sel.any():
+        return math.nan, math.nan
+    return float(R[sel].min()), float(R[sel].max())
+
+
+def _dynamics_marker(model: SlenderModel, Oh: float, periods: int, n: int, seed: int):
+    s = model.selected_state(Oh)
+    L = periods * s.wavelength
+    # white noise over the resolved modes (as from rounding errors): every wavelength starts equal,
+    # so the linear growth alone selects; h^2 = h_b^2 (1 + a p) keeps the mean volume
+    rng = np.random.default_rng(seed)
+    z = np.linspace(0.0, L, 4 * n, endpoint=False)
+    ks = np.arange(1, n // 8 + 1)
+    p = rng.standard_normal(len(ks)) @ np.cos(2 * np.pi * np.outer(ks, z) / L) \
+        + rng.standard_normal(len(ks)) @ np.sin(2 * np.pi * np.outer(ks, z) / L)
+    p /= np.max(np.abs(p))
+    hb = model.base_radius
+    h0 = hb * np.sqrt(1 + DYNAMICS_AMPLITUDE * p)
+    # Stop once the instability has saturated, t = 2.5 log(1/a) / omega*: later the beads coarsen
+    # slowly by draining through the string (Ostwald-like ripening over t ~ 1e3-1e4), which the
+    # selection argument -- and the paper's markers -- do not address.
+    t_stop = DYNAMICS_STOP_GROWTH_TIMES * math.log(1 / DYNAMICS_AMPLITUDE) / s.omega
+    r = model.evolve(Oh=Oh, length=L, n=n, initial=(z, h0, np.zeros_like(z)), output=None, t_end=t_stop,
+                     steady_tol=1e-8, progress=False)
+    h = r.h
+    peaks = [h[i] for i in range(len(h)) if h[i] >= h[i - 1] and h[i] >= h[(i + 1) % len(h)] and h[i] > 1.0]
+    return float(h.min()), float(np.mean(peaks)) if peaks else float(h.max()), r.status
+
+
+@attrs.frozen(eq=False)
+class PhaseMap:
+    """Every curve of the phase map (arrays of equal length per curve) and its parameters."""
+
+    material: object
+    Oh: float
+    prestretch: float
+    critical_point: object
+    onset: float
+    coas_alpha: np.ndarray
+    coas_h1: np.ndarray
+    coas_h2: np.ndarray
+    boas_alpha: np.ndarray
+    boas_R_lo: np.ndarray
+    boas_R_hi: np.ndarray
+    sel_alpha: np.ndarray
+    sel_h_min: np.ndarray
+    sel_h_max: np.ndarray
+    sel_wavelength: np.ndarray
+    onset_pair: tuple
+    bead_asymptote: float
+    dyn_alpha: np.ndarray
+    dyn_h_min: np.ndarray
+    dyn_h_max: np.ndarray
+    sphericity_threshold: float = 0.6
+    seconds: float = 0.0
+
+    def to_hdf5(self, path) -> None:
+        import h5py
+
+        from ..results import write_dataset, write_header
+
+        with h5py.File(path, "w") as f:
+            write_header(f, "phase-map", material=self.material, params={
+                "Oh": self.Oh, "prestretch": self.prestretch, "alpha_c": self.critical_point.alpha_c,
+                "h_c": self.critical_point.h_c, "onset_alpha": self.onset,
+                "onset_h1": self.onset_pair[0], "onset_h2": self.onset_pair[1],
+                "bead_asymptote": self.bead_asymptote, "sphericity_threshold": self.sphericity_threshold,
+                "dynamics_amplitude": DYNAMICS_AMPLITUDE, "dynamics_stop_growth_times": DYNAMICS_STOP_GROWTH_TIMES,
+                "seconds": self.seconds})
+            for grp, cols in {
+                "coas": {"alpha": (self.coas_alpha, "1"), "h1": (self.coas_h1, "h0"), "h2": (self.coas_h2, "h0")},
+                "boas_region": {"alpha": (self.boas_alpha, "1"), "R_lo": (self.boas_R_lo, "h0"),
+                                "R_hi": (self.boas_R_hi, "h0")},
+                "selected": {"alpha": (self.sel_alpha, "1"), "h_min": (self.sel_h_min, "h0"),
+                             "h_max": (self.sel_h_max, "h0"), "wavelength": (self.sel_wavelength, "h0")},
+                "dynamics": {"alpha": (self.dyn_alpha, "1"), "h_min": (self.dyn_h_min, "h0"),
+                             "h_max": (self.dyn_h_max, "h0")},
+            }.items():
+                g = f.create_group(grp)
+                for name, (data, unit) in cols.items():
+                    write_dataset(g, name, data, unit)
+
+    @classmethod
+    def from_hdf5(cls, path) -> "PhaseMap":
+        from ..results import open_result, read_material
+        from ..results.uniform import CriticalPoint
+
+        with open_result(path, "phase-map") as f:
+            a = f.attrs
+            mat = read_material(f)
+            g = {k: {n: np.array(f[k][n]) for n in f[k]} for k in ("coas", "boas_region", "selected", "dynamics")}
+            return cls(material=mat, Oh=float(a["Oh"]), prestretch=float(a["prestretch"]),
+                       critical_point=CriticalPoint(alpha_c=float(a["alpha_c"]), h_c=float(a["h_c"]), pbar=math.nan,
+                                                    Tbar=math.nan, material=mat),
+                       onset=float(a["onset_alpha"]), coas_alpha=g["coas"]["alpha"], coas_h1=g["coas"]["h1"],
+                       coas_h2=g["coas"]["h2"], boas_alpha=g["boas_region"]["alpha"],
+                       boas_R_lo=g["boas_region"]["R_lo"], boas_R_hi=g["boas_region"]["R_hi"],
+                       sel_alpha=g["selected"]["alpha"], sel_h_min=g["selected"]["h_min"],
+                       sel_h_max=g["selected"]["h_max"], sel_wavelength=g["selected"]["wavelength"],
+                       onset_pair=(float(a["onset_h1"]), float(a["onset_h2"])),
+                       bead_asymptote=float(a["bead_asymptote"]), dyn_alpha=g["dynamics"]["alpha"],
+                       dyn_h_min=g["dynamics"]["h_min"], dyn_h_max=g["dynamics"]["h_max"],
+                       sphericity_threshold=float(a["sphericity_threshold"]), seconds=float(a["seconds"]))
+
+    def plot(self, ax=None):
+        """Draw the phase map (log-log, the paper's Fig. 3); returns (fig, ax)."""
+        import matplotlib.pyplot as plt
+
+        fig, ax = (plt.subplots(figsize=(6.4, 4.8)) if ax is None else (ax.figure, ax))
+        ok = np.isfinite(self.boas_R_lo)
+        ax.fill_between(self.boas_alpha[ok], self.boas_R_lo[ok], self.boas_R_hi[ok], color="0.85",
+                        label=f"BOAS (sphericity > {self.sphericity_threshold:g})", lw=0)
+        ax.plot(self.coas_alpha, self.coas_h1, "--", color="tab:blue", label="COAS string $h_1$")
+        ax.plot(self.coas_alpha, self.coas_h2, "--", color="tab:blue", label="COAS cylinder $h_2$")
+        cp = self.critical_point
+        ax.plot([cp.alpha_c], [cp.h_c], "o", mfc="white", mec="tab:blue", ms=7, label=r"critical point")
+        ax.plot(self.sel_alpha, self.sel_h_min, "-", color="tab:orange", label=f"selected, Oh = {self.Oh:g}")
+        ax.plot(self.sel_alpha, self.sel_h_max, "-", color="tab:orange")
+        ax.plot([self.onset] * 2, self.onset_pair, "o", color="tab:orange", ms=6, label="onset")
+        if math.isfinite(self.bead_asymptote):
+            ax.axhline(self.bead_asymptote, color="k", ls="--", lw=1, label=r"bead asymptote ($\alpha\to\infty$)")
+        if len(self.dyn_alpha):
+            ax.plot(self.dyn_alpha, self.dyn_h_min, "s", color="tab:green", ms=6, label="time-stepped (slender)")
+            ax.plot(self.dyn_alpha, self.dyn_h_max, "s", color="tab:green", ms=6)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"$\alpha = \gamma/(\mu h_0)$")
+        ax.set_ylabel(r"$\bar h$")
+        ax.set_title(f"{type(self.material).__name__} {self.material.parameters or ''}".strip())
+        ax.legend(fontsize=7, loc="upper left")
+        return fig, ax
+
+
+def phase_map(material, *, Oh: float = 1.0, alpha_range=(None, 1000.0), n_alpha: int = 40, prestretch: float = 1.0,
+              dynamics_alpha=(10.0, 50.0, 200.0), dynamics_periods: int = 4, dynamics_n: int = 256,
+              sphericity_threshold: float = 0.6, n_jobs: int = 1, backend: str = "loky", progress=None,
+              seed: int = 1) -> PhaseMap:
+    """Compute every curve of the phase map (see module docstring).
+
+    Parameters
+    ----------
+    material : Material
+    Oh : float
+        Ohnesorge number of the selection (``Oh >= 0``).
+    alpha_range : (float or None, float)
+        Range of alpha; ``None`` as the lower end starts at the critical point.
+    n_alpha : int
+        Points per curve (log-spaced).
+    dynamics_alpha : sequence of float
+        Where to add time-stepped markers (empty: none).
+    n_jobs, backend
+        Passed to :func:`capelastic.sweeps.sweep` for the selected states.
+    """
+    from ..solvers.slender.coexistence import critical_point
+    from ..solvers.slender.dispersion import check_Oh, onset
+    from ..solvers.slender.selection import bead_asymptote
+    from .sweeps import study_selected_state, sweep
+
+    t0 = time.perf_counter()
+    Oh = check_Oh(Oh)
+    if n_alpha < 3:
+        raise ValueError(f"n_alpha={n_alpha!r} must be >= 3")
+    cp = critical_point(material)
+    a_lo = cp.alpha_c if alpha_range[0] is None else float(alpha_range[0])
+    a_hi = float(alpha_range[1])
+    if not (a_hi > a_lo > 0):
+        raise ValueError(f"alpha_range={alpha_range!r} must satisfy 0 < lo < hi")
+    a_on = onset(material, prestretch=prestretch)
+
+    # COAS pair from (just above) the critical point
+    coas_a = np.geomspace(max(a_lo, cp.alpha_c * (1 + 1e-6)), a_hi, n_alpha)
+    h1, h2 = [], []
+    for a in coas_a:
+        r = SlenderModel(material, alpha=a).coexistence()
+        h1.append(r.h1)
+        h2.append(r.h2)
+    coas_a = np.concatenate([[cp.alpha_c], coas_a])
+    h1 = np.concatenate([[cp.h_c], h1])
+    h2 = np.concatenate([[cp.h_c], h2])
+
+    # BOAS region on the solitary-bead families
+    boas_a = np.geomspace(max(a_lo, cp.alpha_c * 1.05, 8.0), a_hi, max(n_alpha // 2, 3))
+    band = np.array([_boas_band(SlenderModel(material, alpha=a), sphericity_threshold) for a in boas_a])
+
+    # dynamically selected states (through the sweep machinery)
+    sel_a = np.geomspace(max(a_lo, a_on) * (1 + 1e-3), a_hi, n_alpha)
+    # the sweep ships numbers and strings only: the law by its class path, its parameters by name
+    spec = f"{type(material).__module__}:{type(material).__qualname__}"
+    kw = {"Oh": [Oh], "material": [spec], "prestretch": [prestretch],
+          **{k: [v] for k, v in material.parameters.items()}}
+    res = sweep(study_selected_state, {"alpha": list(sel_a), **kw}, n_jobs=n_jobs, backend=backend,
+                progress=progress)
+    sel_min = np.array(res.column("h_min"))
+    sel_max = np.array(res.column("h_max"))
+    sel_lam = np.array(res.column("wavelength"))
+    onset_pair = (math.nan, math.nan)
+    if prestretch == 1.0 and a_on > cp.alpha_c:
+        r6 = SlenderModel(material, alpha=a_on).coexistence()
+        onset_pair = (r6.h1, r6.h2)
+
+    dyn = []
+    for a in dynamics_alpha:
+        if a_lo <= a <= a_hi and a > a_on:
+            dyn.append((a, *_dynamics_marker(SlenderModel(material, alpha=a, prestretch=prestretch), Oh,
+                                             dynamics_periods, dynamics_n, seed)[:2]))
+    dyn = np.array(dyn).reshape(-1, 3)
+    try:
+        r_inf = bead_asymptote(Oh, material, prestretch)
+    except NoSolutionError:
+        r_inf = math.nan  # no large-alpha limit for this law: not drawn
+    return PhaseMap(material=material, Oh=Oh, prestretch=prestretch, critical_point=cp, onset=a_on,
+                    coas_alpha=coas_a, coas_h1=h1, coas_h2=h2, boas_alpha=boas_a, boas_R_lo=band[:, 0],
+                    boas_R_hi=band[:, 1], sel_alpha=sel_a, sel_h_min=sel_min, sel_h_max=sel_max,
+                    sel_wavelength=sel_lam, onset_pair=onset_pair, bead_asymptote=r_inf,
+                    dyn_alpha=dyn[:, 0], dyn_h_min=dyn[:, 1], dyn_h_max=dyn[:, 2],
+                    sphericity_threshold=sphericity_threshold, seconds=time.perf_counter() - t0)
