@@ -31,9 +31,9 @@ import scipy.linalg as sl
 
 import capelastic as ce
 from capelastic import codegen
-from capelastic.models._axisymmetric import AxisymmetricModel
-from capelastic.solvers.eigen import default_n
-from capelastic.solvers.exact_dispersion import exact_growth_rate, slender_growth_rate
+from capelastic.models.axisymmetric import AxisymmetricModel
+from capelastic.solvers.axisymmetric.stability import default_n
+from capelastic.solvers.axisymmetric.exact_dispersion import exact_growth_rate, slender_growth_rate
 
 ALPHA, OH = 10.0, 1.0
 Q = np.linspace(0.005, 0.95, 200)
@@ -41,7 +41,7 @@ Q = np.linspace(0.005, 0.95, 200)
 
 class FDGrid:
     """Second-order finite differences on the uniform parity grid x_j = 1 - j h (2n points on
-    [-1, 1], none on the axis), folded like :class:`capelastic.spectral.RadialGrid`."""
+    [-1, 1], none on the axis), folded like :class:`capelastic.numerics.chebyshev.RadialGrid`."""
 
     def __init__(self, n):
         self.n = n

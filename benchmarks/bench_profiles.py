@@ -21,7 +21,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import capelastic as ce
-from capelastic.solvers.profiles import End, build_branch
+from capelastic.solvers.slender.profiles import End, build_branch
 from capelastic.results.profile import Profile
 
 ALPHA = 102.0
@@ -105,7 +105,7 @@ def main():
     err, h1, h2, pb, T = reference()
     model = ce.SlenderModel(ce.NeoHookean(), alpha=ALPHA)
     rows = []
-    from capelastic.solvers import profiles as P
+    from capelastic.solvers.slender import profiles as P
 
     defaults = P.PANEL_FIRST, P.PANEL_GROWTH
     for (first, growth) in (defaults, (1.0, 3.0)):

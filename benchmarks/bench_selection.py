@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import fsolve
 
 import capelastic as ce
-from capelastic.solvers.dispersion import fastest_mode
+from capelastic.solvers.slender.dispersion import fastest_mode
 
 OH = 1.0
 ALPHAS = [6.5, 10.0, 20.0, 50.0, 100.0, 500.0, 1e3, 1e4]

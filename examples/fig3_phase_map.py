@@ -1,7 +1,7 @@
 """Phase map of the elastic Rayleigh-Plateau instability: the paper's Fig. 3 (slender model).
 
 Reproduces Fig. 3 of Pandey et al. for a neo-Hookean thread at Oh = 1, computed with
-:func:`capelastic.phase_map.phase_map` and drawn with ``PhaseMap.plot()``:
+:func:`capelastic.studies.phase_map.phase_map` and drawn with ``PhaseMap.plot()``:
 
 * blue dashed: COAS string h1 and cylinder h2 (``eq_P``, ``eq_T``), open circle at the critical
   point alpha_c = sqrt(32), h_c = 2^(-1/6);
@@ -27,7 +27,7 @@ import sys
 import numpy as np
 
 import capelastic as ce
-from capelastic.phase_map import phase_map
+from capelastic.studies.phase_map import phase_map
 
 # --------------------------------------------------------------------------- Parameters
 OH = 1.0

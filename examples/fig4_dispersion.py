@@ -14,8 +14,8 @@ import sys
 import numpy as np
 
 import capelastic as ce
-from capelastic.models._axisymmetric import AxisymmetricModel
-from capelastic.solvers.exact_dispersion import exact_cutoff, exact_growth_rate, slender_growth_rate
+from capelastic.models.axisymmetric import AxisymmetricModel
+from capelastic.solvers.axisymmetric.exact_dispersion import exact_cutoff, exact_growth_rate, slender_growth_rate
 
 
 def slender(material, alpha, q, Oh):

@@ -30,7 +30,7 @@ import sys
 import numpy as np
 
 import capelastic as ce
-from capelastic.phase_map import phase_map
+from capelastic.studies.phase_map import phase_map
 
 # --------------------------------------------------------------------------- Parameters
 OH = 1.0

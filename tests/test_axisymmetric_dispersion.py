@@ -15,12 +15,12 @@ from hypothesis import strategies as st
 
 import capelastic as ce
 from capelastic.errors import ConvergenceError
-from capelastic.models._axisymmetric import G_SYMBOLS, AxisymmetricModel
-from capelastic.solvers import eigen
-from capelastic.solvers.exact_dispersion import (dispersion_function, exact_cutoff, exact_fastest_mode,
+from capelastic.models.axisymmetric import G_SYMBOLS, AxisymmetricModel
+from capelastic.solvers.axisymmetric import stability as eigen
+from capelastic.solvers.axisymmetric.exact_dispersion import (dispersion_function, exact_cutoff, exact_fastest_mode,
                                                  exact_growth_rate, marginal_alpha_exact, rayleigh_growth_rate,
                                                  slender_growth_rate, stokes_growth_rate)
-from capelastic.spectral import RadialGrid, cheb
+from capelastic.numerics.chebyshev import RadialGrid, cheb
 
 
 @attrs.define(frozen=True)

@@ -63,7 +63,7 @@ def test_phase_map_small_end_to_end(tmp_path, capsys):
     d = _json(capsys, ["phase-map", "--alpha-range", "6.5", "300", "--n-alpha", "5", "--dynamics-alpha", "20",
                        "-o", str(h5), "--plot", str(png), "--json"])
     assert png.stat().st_size > 1000 and d["onset"] == pytest.approx(6.0, rel=1e-12)
-    from capelastic.phase_map import PhaseMap
+    from capelastic.studies.phase_map import PhaseMap
 
     pm = PhaseMap.from_hdf5(h5)
     a = 102.0

@@ -58,7 +58,7 @@ def test_statics_derive_nothing_of_dynamics(fresh_cache):
     assert {e["kind"] for e in first["events"]} == {"slender-uniform"}
     # the flat public API imports the statics solvers (pure Python, nothing derived); the dynamics
     # and eigen solvers, which register dynamics kernels, stay unimported
-    assert not {"capelastic.solvers.timestepping", "capelastic.solvers.eigen"} & set(first["solvers"])
+    assert not {"capelastic.solvers.slender.timestepping", "capelastic.solvers.axisymmetric.stability"} & set(first["solvers"])
     static = {"w", "E", "lagrangian", "pressure", "tension", "uniform_pressure", "uniform_tension", "spinodal"}
     assert set(first["derived"]) <= static
     assert "spinodal" in first["derived"]
@@ -97,8 +97,10 @@ def test_cache_info_and_clear_cli(fresh_cache, monkeypatch):
     assert ev[0]["action"] == "compiled"
 
 
-def _signatures(mod):
-    return {name: len(obj.signatures) for name, obj in vars(mod).items() if hasattr(obj, "signatures")}
+def _signatures(ks):
+    # a kernel is a cfunc: one compiled signature by construction; count what the module holds
+    mod = ks.module
+    return {name: len(getattr(getattr(mod, name), "signatures", [None])) for name in ks.info}
 
 
 def test_new_parameter_values_compile_nothing():

@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 import capelastic as ce
 from capelastic import codegen
 from capelastic.materials import I1, I2, axisymmetric_gradient, material_from_dict, stresses
-from capelastic.models._slender import alpha_s_, h, hp, hpp, pbar_
+from capelastic.models.slender import alpha_s_, h, hp, hpp, pbar_
 
 
 # --------------------------------------------------------------------------- user laws (test-only)
@@ -150,7 +150,7 @@ def test_gent_log1p_accuracy_near_reference_state():
     m = ce.Gent(1e6)
     mod = codegen.kernel_module(
         "test-gent-energy", [m.cache_key, "W"],
-        lambda: ([codegen.Kernel("W", m.energy_expr(), (I1, I2))], m.parameter_symbols, []))
+        lambda: ([codegen.Kernel("W", m.energy_expr(), (I1, I2))], m.parameter_symbols))
     src = open(mod.__file__).read()
     assert "log1p" in src
     par = np.array([1e6])
@@ -160,7 +160,7 @@ def test_gent_log1p_accuracy_near_reference_state():
         i1 = 3.0 + x
         xe = mpmath.mpf(i1) - 3  # exact excess of the float actually passed
         exact = -mpmath.mpf(1e6) / 2 * mpmath.log1p(-xe / mpmath.mpf(1e6))
-        worst = max(worst, abs(mod.W(i1, 3.0, par) - float(exact)) / float(exact))
+        worst = max(worst, abs(mod.W(i1, 3.0, par)[0] - float(exact)) / float(exact))
     assert worst < 4e-16 * 8
     # the symbolic route (Material.W) is accurate too
     assert m.W(3.0 + 1e-9, 3.0) == pytest.approx(float(-mpmath.mpf(1e6) / 2 * mpmath.log1p(

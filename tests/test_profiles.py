@@ -13,7 +13,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import capelastic as ce
-from capelastic.solvers.coexistence import spinodal_radii
+from capelastic.solvers.slender.coexistence import spinodal_radii
 
 
 @attrs.define(frozen=True)
@@ -154,7 +154,7 @@ def test_long_thread_near_double_root_keeps_accuracy():
     m = ce.SlenderModel(ce.NeoHookean(), alpha=50.0)
     co = m.coexistence()
     pb = co.pbar * 1.05
-    from capelastic.solvers.profiles import _thread_state
+    from capelastic.solvers.slender.profiles import _thread_state
 
     c = _thread_state(m, pb)
     rate = math.sqrt(m.kernels("uniform").dP(c, m.par))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import capelastic as ce
-from capelastic.solvers.dispersion import fastest_mode
+from capelastic.solvers.slender.dispersion import fastest_mode
 
 
 @pytest.mark.parametrize("alpha", [6.05, 8.0, 20.0, 100.0, 1e3, 1e4, 1e5])

@@ -14,6 +14,7 @@ import json
 import math
 
 import h5py
+import attrs
 import numpy as np
 import pytest
 import sympy as sp
@@ -22,8 +23,8 @@ from hypothesis import strategies as st
 
 import capelastic as ce
 from capelastic.errors import CheckpointError, NoSolutionError
-from capelastic.solvers import dispersion as D
-from capelastic.solvers import timestepping as TS
+from capelastic.solvers.slender import dispersion as D
+from capelastic.solvers.slender import timestepping as TS
 
 EPS = np.finfo(float).eps
 
@@ -44,7 +45,7 @@ def steady50(nh50, tmp_path_factory):
 
 # --------------------------------------------------------------------------- dispersion
 def test_sympy_linearisation_reduces_to_paper_dispersion(nh50):
-    from capelastic.models._slender import alpha_s_, h
+    from capelastic.models.slender import alpha_s_, h
 
     om, q, Oh = sp.symbols("omega q Oh")
     Dx = D.dispersion_expr(nh50, om, q, Oh)
@@ -55,7 +56,7 @@ def test_sympy_linearisation_reduces_to_paper_dispersion(nh50):
 
 
 def test_sympy_linearisation_general_law_mooney_rivlin():
-    from capelastic.models._slender import alpha_s_, h
+    from capelastic.models.slender import alpha_s_, h
 
     m = ce.SlenderModel(ce.MooneyRivlin(ratio=0.7), 30.0, prestretch=1.4)
     om, q, Oh = sp.symbols("omega q Oh")
@@ -156,10 +157,15 @@ def test_dispersion_bad_input(nh50):
 
 
 def test_statics_do_not_compile_dynamics():
-    m = ce.SlenderModel(ce.NeoHookean(), 20.0)
+    @attrs.define(frozen=True)
+    class FreshLaw(ce.NeoHookean):  # a structure of its own: nothing compiled for it yet
+        pass
+
+    m = ce.SlenderModel(FreshLaw(), 20.0)
     m.spinodal(1.0)
     m.fastest_mode(1.0)
-    assert "dynamics" not in m.__dict__.get("_kernel_modules", {})
+    assert set(m.physics.kernel_sets) == {"uniform"}
+    assert "dynamics" not in m.physics.derived
 
 
 # --------------------------------------------------------------------------- discretisation
@@ -226,7 +232,7 @@ def test_steady_run_invariants(nh50, steady50):
 
 
 def test_steady_state_uniform_pressure_and_tension(nh50, steady50):
-    from capelastic.models._slender import h, hp, hpp, pbar_
+    from capelastic.models.slender import h, hp, hpp, pbar_
 
     fm, r = steady50
     disc = TS._Discretisation(nh50, fm.wavelength, 64, "periodic")
@@ -364,7 +370,7 @@ def test_evolve_bad_input(nh50, tmp_path):
 
 
 def test_selected_state_reached_by_dynamics(nh50, steady50):
-    pytest.importorskip("capelastic.solvers.selection")
+    pytest.importorskip("capelastic.solvers.slender.selection")
     fm, r = steady50
     sel = nh50.selected_state(1.0)
     r2 = nh50.evolve(Oh=1.0, length=fm.wavelength, n=128, mode=1, amplitude=0.01, output=None)
@@ -426,7 +432,7 @@ def test_killed_run_resumes_exactly(tmp_path):
     code = textwrap.dedent(f"""
         import os, signal
         import capelastic as ce
-        from capelastic.solvers import timestepping as TS
+        from capelastic.solvers.slender import timestepping as TS
         orig, calls = TS._write_checkpoint, [0]
         def wrapped(*a, **k):
             calls[0] += 1

@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 import capelastic as ce
-from capelastic.sweeps import SweepResult, make_grid, study_coexistence, study_critical_point, sweep
+from capelastic.studies.sweeps import SweepResult, make_grid, study_coexistence, study_critical_point, sweep
 
 HERE = Path(__file__).resolve().parent
 
@@ -315,7 +315,7 @@ def test_abort_keeps_the_points_done(tmp_path):
 
 
 def test_study_fastest_mode_reproduces_eq_star():
-    from capelastic.sweeps import study_fastest_mode
+    from capelastic.studies.sweeps import study_fastest_mode
 
     res = sweep(study_fastest_mode, {"alpha": [5.0, 10.0, 100.0], "Oh": [0.1, 1.0]}, errors="record", progress=False)
     assert res.failed.tolist() == [True, True, False, False, False, False]  # alpha < 6: stable thread

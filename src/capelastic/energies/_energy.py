@@ -91,9 +91,19 @@ class SurfaceEnergy(Energy):
     A subclass may override :meth:`area_density` (e.g. a surface tension depending on the radius)
     or :meth:`slender_density`; the profile solvers need a density of the form
     :math:`a(h)\sqrt{1+h'^2}` (checked symbolically, a clear error otherwise).
+
+    ``gamma = 1`` is the unit of stress and is built into the derived expressions (they are then the
+    paper's ``nd_P``, ``nd_T``); another value is a run-time parameter ``gamma`` of the model (its
+    own kernel structure, compiled once for all such values).
     """
 
     gamma: float = 1.0
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        # gamma = 1 is the unit of stress (the paper's case): built into the expressions, so that they
+        # read as the paper's nd_P / nd_T; any other value is a run-time parameter "gamma"
+        return {} if self.gamma == 1.0 else {"gamma": float(self.gamma)}
 
     def __attrs_post_init__(self):
         import math
@@ -102,9 +112,9 @@ class SurfaceEnergy(Energy):
         if not (math.isfinite(g) and g > 0):
             raise ValueError(f"SurfaceEnergy: gamma={self.gamma!r} is outside the admissible range 0 < gamma < inf")
 
-    def area_density(self, gamma):
+    def area_density(self, gamma=1):
         """Surface energy per unit current area (sympy, units :math:`\\gamma_0`); ``gamma`` arrives
-        as a symbol."""
+        as a symbol (or 1, the unit)."""
         return gamma
 
     def slender_density(self, h, hp, alpha):
@@ -177,12 +187,22 @@ class TotalEnergy(Energy):
             raise ValueError(f"a model needs exactly one SurfaceEnergy term, got {len(s)}")
         return s[0]
 
+    @property
+    def field_names(self) -> tuple[str, ...]:
+        """Every float field of the terms (material excluded), run-time parameter or built in."""
+        out = []
+        for t in self.terms:
+            if attrs.has(type(t)) and not hasattr(t, "material"):
+                out += [f.name for f in attrs.fields(type(t))]
+        return tuple(out)
+
     def with_parameters(self, **values) -> "TotalEnergy":
-        """The same terms with some term parameters replaced (material parameters excluded)."""
+        """The same terms with some term fields replaced (material parameters excluded)."""
         terms = []
         left = dict(values)
         for t in self.terms:
-            mine = {k: left.pop(k) for k in list(left) if k in t.parameters}
+            names = [f.name for f in attrs.fields(type(t))] if attrs.has(type(t)) and not hasattr(t, "material") else []
+            mine = {k: left.pop(k) for k in list(left) if k in names}
             terms.append(attrs.evolve(t, **mine) if mine else t)
         if left:
             raise ValueError(f"no energy term has parameter(s) {sorted(left)}")

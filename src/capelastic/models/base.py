@@ -109,12 +109,12 @@ class Model:
     def with_parameters(self, **changes) -> "Model":
         """The same model with some parameters changed (by name), sharing the symbolic derivations
         and compiled kernels; e.g. ``m.with_parameters(alpha=50.0, Jm=20.0)``."""
-        known = self.parameters
-        unknown = sorted(set(changes) - set(known))
+        known = set(self.parameters) | set(self.energy.field_names)
+        unknown = sorted(set(changes) - known)
         if unknown:
             raise ValueError(f"{type(self).__name__} has no parameter(s) {unknown}; its parameters are {sorted(known)}")
         mat_changes = {k: v for k, v in changes.items() if k in self.material.parameters}
-        en_changes = {k: v for k, v in changes.items() if k in self.energy.parameters}
+        en_changes = {k: v for k, v in changes.items() if k in self.energy.field_names}
         extra = {k: changes.get(k, getattr(self, k)) for k in self.EXTRA_PARAMETERS}
         energy = self.energy
         if mat_changes:

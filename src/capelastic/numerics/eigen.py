@@ -265,7 +265,7 @@ class QuadraticInQ:
 
 
 def shift_invert(A, B, sigma: complex, k: int = 6, *, tol: float = 1e-12):
-    """The ``k`` eigenvalues of the sparse pencil :math:`A x = \omega B x` nearest ``sigma``
+    r"""The ``k`` eigenvalues of the sparse pencil :math:`A x = \omega B x` nearest ``sigma``
     (ARPACK in shift-invert mode on :math:`(A - \sigma B)^{-1} B`), sorted by distance to sigma,
     with their eigenvectors.  For pencils too large for dense QZ."""
     import scipy.sparse as sps

@@ -127,7 +127,8 @@ def newton(residual: Callable, x0, *, jacobian: Callable | None = None, solve: C
     try:
         r = F(x)
     except (ValueError, ArithmeticError) as exc:
-        return _fail(x, "nan", 0, math.inf, hist, raise_on_failure, f"{what}: residual fails at the start ({exc})")
+        return _fail(x[0] if scalar else x, "nan", 0, math.inf, hist, raise_on_failure,
+                     f"{what}: residual fails at the start ({exc})")
     rn = _norm(r)
     reason = "maxiter"
     it = 0

@@ -32,6 +32,9 @@ from ..errors import CheckpointError
 from ._hdf5 import FORMAT, open_result, provenance as _provenance, read_material, write_header
 
 _KINDS: dict[str, type] = {}
+#: Root attributes written by the header: fields of these names are not flattened onto the root.
+_RESERVED = {"kind", "format", "format_version", "material", "material_parameters", "units", "created",
+             "parameters", "result_class"}
 
 
 def _now_provenance() -> dict:
@@ -108,7 +111,13 @@ class Result:
         return path
 
     def _write_common(self, g) -> None:
-        write_header(g, self.KIND, material=self.material, params={})
+        # parameters and scalar fields also as plain root attributes: a file reads without capelastic
+        flat = {k: v for k, v in self.parameters.items() if isinstance(v, (int, float, str))}
+        for name in self.field_names():
+            v = getattr(self, name, None)
+            if isinstance(v, (int, float, str)) and not isinstance(v, bool) and name not in _RESERVED:
+                flat[name] = v
+        write_header(g, self.KIND, material=self.material, params=flat)
         for k, v in self.provenance.items():
             g.attrs[f"computed_{k}"] = v
         g.attrs["parameters"] = json.dumps(self.parameters)

@@ -183,7 +183,7 @@ def read_checkpoint(path, kind, *, want: dict, material, shapes: dict, snapshot_
         arrays = {}
         for k, (shape, dtype) in shapes.items():
             if k not in c:
-                raise CheckpointError(f"{path}: checkpoint lacks {k!r}")
+                raise CheckpointError(f"{path}: corrupt checkpoint (missing {k!r})")
             a = np.array(c[k], dtype=dtype)
             if a.shape != tuple(shape):
                 raise CheckpointError(f"{path}: checkpoint array {k} has shape {a.shape}, expected {tuple(shape)}")

@@ -131,6 +131,10 @@ def _snap(disc, t, y):
     return (float(t), {"h": np.sqrt(y[: disc.N]).copy(), "v": y[disc.N:].copy()})
 
 
+def _write_checkpoint(ef, yn, ym1, yJ, tinfo, iinfo, extra):
+    ef.write_checkpoint(_checkpoint_arrays(yn, ym1, yJ, tinfo, iinfo), extra)
+
+
 def _checkpoint_arrays(yn, ym1, yJ, tinfo, iinfo):
     return {"y": (yn, "mixed", "current state [h^2 at cells, v at faces]"),
             "y_prev": (ym1, "mixed", "previous accepted state (BDF2 history)"),
@@ -301,7 +305,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
 
     def checkpoint():
         ef.append(pending, snaps_buf)
-        ef.write_checkpoint(_checkpoint_arrays(yn, ym1, yJ, tinfo, iinfo), {**settings, "next_snapshot": next_snap})
+        _write_checkpoint(ef, yn, ym1, yJ, tinfo, iinfo, {**settings, "next_snapshot": next_snap})
 
     try:
         while True:
