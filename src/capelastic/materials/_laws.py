@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import attrs
-import sympy as sp
 from sympy.codegen.cfunctions import log1p
 
 from ._base import Material

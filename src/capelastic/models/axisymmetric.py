@@ -55,7 +55,7 @@ import sympy as sp
 from .. import codegen
 from ..validation import check_alpha, check_Oh  # noqa: F401  (check_Oh re-exported)
 from ..errors import MaterialError
-from ..materials import Material, axisymmetric_gradient, stresses
+from ..materials import axisymmetric_gradient, stresses
 from ..numerics.chebyshev import RadialGrid, radial_grid
 from .base import Model, Physics
 

@@ -15,7 +15,6 @@ a :class:`ContinuationResult` with the path; a failure raises
 
 from __future__ import annotations
 
-import math
 from typing import Callable
 
 import attrs

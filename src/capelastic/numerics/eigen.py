@@ -19,7 +19,6 @@ import contextlib
 import functools
 import math
 
-import attrs
 import numpy as np
 import scipy.linalg as sl
 
