@@ -31,6 +31,8 @@ class PeriodicState(Result):
         Relative errors of volume and period of the returned profile.
     error_estimate : float
         A posteriori bound on the quadrature error of the profile in z.
+    tolerance : float
+        What was asked for: the error estimate and the volume and period errors are below it.
     profile : Profile
         One period of the state, :math:`h_{min}` at z = 0.
     """
@@ -50,6 +52,7 @@ class PeriodicState(Result):
     volume_error: float
     wavelength_error: float
     error_estimate: float = float("nan")
+    tolerance: float = float("nan")
     profile: object = None
 
     def to_dict(self) -> dict:

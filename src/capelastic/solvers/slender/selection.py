@@ -166,7 +166,8 @@ def _states(model: SlenderModel, pbar: float):
     return kt, out[0], out[1], out[2]
 
 
-def selected_state(model: SlenderModel, Oh: float, *, n: int = 24) -> SelectedState:
+def selected_state(model: SlenderModel, Oh: float, *, n: int = 24, n_gauss: int = 20,
+                   tol: float = 1e-10) -> SelectedState:
     r"""The dynamically selected state at Ohnesorge number ``Oh``: :func:`periodic_state` at the
     fastest-growing wavelength :math:`2\pi/q^*` (see the module docstring).
 
@@ -181,15 +182,25 @@ def selected_state(model: SlenderModel, Oh: float, *, n: int = 24) -> SelectedSt
     from .dispersion import fastest_mode
 
     fm = fastest_mode(model, Oh)
-    st = periodic_state(model, 2 * math.pi / fm.q, n=n)
+    st = periodic_state(model, 2 * math.pi / fm.q, n=n, n_gauss=n_gauss, tol=tol)
     return SelectedState(**{k: getattr(st, k) for k in PeriodicState.field_names()},
                          Oh=float(Oh), q=fm.q, omega=fm.omega, material=st.material,
                          parameters={**st.parameters, "Oh": float(Oh)})
 
 
-def periodic_state(model: SlenderModel, period: float, *, n: int = 24) -> PeriodicState:
+#: Quadrature resolution of the searches (a bracket, a Jacobian): ~1e-10 in z, a quarter of the cost.
+_COARSE = (12, 10)
+
+
+def periodic_state(model: SlenderModel, period: float, *, n: int = 24, n_gauss: int = 20,
+                   tol: float = 1e-10) -> PeriodicState:
     r"""The periodic equilibrium of period ``period`` holding the cylinder's volume
     :math:`h_b^2 L` per period, on the branch that grows from the cylinder (string at z = 0).
+
+    The searches (brackets, Jacobians) use a coarse quadrature (``_COARSE``); the final state and
+    the residuals of its period and volume conditions use ``n, n_gauss``.  A regime whose profile's
+    error estimate exceeds ``tol`` is not accepted: the next regime is tried, and if none meets
+    ``tol`` a ConvergenceError names the estimates.
 
     Raises
     ------
@@ -198,25 +209,35 @@ def periodic_state(model: SlenderModel, period: float, *, n: int = 24) -> Period
     NoSolutionError
         If no periodic state has that period and volume (e.g. below the marginal wavelength).
     ConvergenceError
-        If the Newton polish fails (diagnostics attached).
+        If the Newton polish fails or the result misses ``tol`` (diagnostics attached).
     """
     lam = finite("period", period, 0.0)
+    tol = finite("tol", tol, 0.0)
     Vt = model.base_radius ** 2 * lam  # target volume per period, units pi h0^3
     co = coexistence(model)
     kt = profile_table(model)
     par = model.par
+    fine = (int(n), int(n_gauss))
+    rejected = []
 
     def finish(prof, ell, regime):
         return PeriodicState(alpha=model.alpha, wavelength=lam, pbar=float(prof.pbar), Tbar=prof.Tbar,
                              h_min=prof.h_min, h_max=prof.h_max, sphericity=prof.sphericity, log_eps=ell,
                              regime=regime, volume_error=prof.volume / Vt - 1,
                              wavelength_error=prof.wavelength / lam - 1, error_estimate=prof.error_estimate,
-                             profile=prof, material=model.material, parameters=model.parameters)
+                             tolerance=tol, profile=prof, material=model.material, parameters=model.parameters)
+
+    def accept(prof, regime):
+        ok = prof.error_estimate <= tol and abs(prof.volume / Vt - 1) <= tol and abs(prof.wavelength / lam - 1) <= tol
+        if not ok:
+            rejected.append((regime, prof.error_estimate, prof.volume / Vt - 1, prof.wavelength / lam - 1))
+        return ok
 
     # ---- regime "coas": both plateaus exponentially long, p = p_coex to rounding
     slope_lo = abs(Q.cluster_slope(co.h1, 1.0, co.pbar, kt, par))
     slope_hi = abs(Q.cluster_slope(co.h2, -1.0, co.pbar, kt, par))
-    d = build_branch(model, co.pbar, co.Tbar, End("cluster", co.h1, _ELL_REF), End("cluster", co.h2, _ELL_REF), n=n)
+    d = build_branch(model, co.pbar, co.Tbar, End("cluster", co.h1, _ELL_REF), End("cluster", co.h2, _ELL_REF),
+                     n=_COARSE[0], n_gauss=_COARSE[1])  # the estimate of the plateau lengths only
     # half period and half volume are A - (s_lo l_lo + s_hi l_hi)/2 and B - (c1^2 s_lo l_lo + c2^2 s_hi l_hi)/2
     A = d["z_hi"] - d["z_lo"] + (slope_lo + slope_hi) * _ELL_REF / 2
     B = d["V_total"] + (co.h1 ** 2 * slope_lo + co.h2 ** 2 * slope_hi) * _ELL_REF / 2
@@ -224,14 +245,16 @@ def periodic_state(model: SlenderModel, period: float, *, n: int = 24) -> Period
     ell_lo, ell_hi = np.linalg.solve(M, [A - lam / 2, B - Vt / 2])
     if ell_lo < _ELL_FLAT and ell_hi < _ELL_FLAT:
         prof = periodic_from_clusters(model, co.pbar, co.Tbar, End("cluster", co.h1, ell_lo),
-                                      End("cluster", co.h2, ell_hi), n=n)
-        return finish(prof, float(ell_lo), "coas")
+                                      End("cluster", co.h2, ell_hi), n=fine[0], n_gauss=fine[1])
+        if accept(prof, "coas"):
+            return finish(prof, float(ell_lo), "coas")
     if ell_hi < -3.0 and ell_lo < -3.0:
         # both plateaus still long: Newton on (l_lo, l_hi) with the exact two-cluster quadrature
         try:
-            prof, x = _newton(lambda x: _coas_state(model, x, n), np.array([ell_lo, ell_hi]), lam, Vt,
-                              (1e-6, 1e-6), model.alpha)
-            return finish(prof, float(x[0]), "coas")
+            prof, x = _solve(lambda x, res: _coas_state(model, x, res), np.array([ell_lo, ell_hi]), lam, Vt,
+                             (1e-6, 1e-6), model.alpha, fine)
+            if accept(prof, "coas"):
+                return finish(prof, float(x[0]), "coas")
         except (ConvergenceError, NoSolutionError, ValueError):
             pass  # the top is no longer a plateau: a bead
 
@@ -239,13 +262,13 @@ def periodic_state(model: SlenderModel, period: float, *, n: int = 24) -> Period
     hs1 = co.spinodal[0]
     p_max = float(model.uniform_pressure(hs1))
 
-    def flat_solution(pb):
+    def flat_solution(pb, res):
         k_, c_lo, hm, c_hi = _states(model, pb)
         T = float(model.uniform_tension(c_lo))
         hi_end = _upper_end(model, kt, pb, T, hm, c_hi)
         if hi_end is None:
             return None
-        dd = build_branch(model, pb, T, End("cluster", c_lo, _ELL_REF), hi_end, n=n)
+        dd = build_branch(model, pb, T, End("cluster", c_lo, _ELL_REF), hi_end, n=res[0], n_gauss=res[1])
         s = abs(Q.cluster_slope(c_lo, 1.0, pb, kt, par))
         Ab = dd["z_hi"] - dd["z_lo"] + s * _ELL_REF / 2
         Bb = dd["V_total"] + c_lo ** 2 * s * _ELL_REF / 2
@@ -253,44 +276,85 @@ def periodic_state(model: SlenderModel, period: float, *, n: int = 24) -> Period
         V = 2 * (Bb - c_lo ** 2 * (Ab - lam / 2))
         return V - Vt, ell, c_lo, T, hi_end
 
-    # bracket in pbar: large cylinders just above p_coex (too much volume), small beads near p_max
+    memo = {}
+
+    def mismatch(pb, res):
+        key = (float(pb), res)
+        if key not in memo:
+            memo[key] = flat_solution(pb, res)
+        r = memo[key]
+        if r is None:
+            raise NoSolutionError(f"pbar={pb!r}: no bead top")
+        return r[0]
+
+    # bracket in pbar (coarse): large cylinders just above p_coex (too much volume), small beads near
+    # p_max (too little); scanned from the small beads down, stopping at the first sign change
     grid = co.pbar + (p_max - co.pbar) * np.array([1e-12, 1e-9, 1e-6, 1e-4, 1e-3, 0.01, 0.03, 0.1, 0.2, 0.35,
                                                    0.5, 0.7, 0.9, 0.99])
-    vals = []
-    for pb in grid:
+    vals = np.full(grid.size, math.nan)
+    i = None
+    for j in range(grid.size - 1, -1, -1):
         try:
-            r = flat_solution(pb)
+            vals[j] = mismatch(grid[j], _COARSE)
         except (NoSolutionError, ValueError):
-            r = None
-        vals.append(r[0] if r is not None else math.nan)
-    vals = np.array(vals)
-    idx = [i for i in range(len(grid) - 1) if np.isfinite(vals[i]) and np.isfinite(vals[i + 1])
-           and vals[i] * vals[i + 1] < 0]
-    if not idx:
+            continue
+        if j + 1 < grid.size and np.isfinite(vals[j + 1]) and vals[j] * vals[j + 1] < 0:
+            i = j
+            break
+    if i is None:
         raise NoSolutionError(f"alpha={model.alpha!r}: no periodic state of period {lam:.6g} holds the "
                               f"cylinder's volume {Vt:.6g} (volume mismatch over pbar: {vals})")
-    i = idx[0]
-    pb = brentq(lambda x: flat_solution(x)[0], grid[i], grid[i + 1], xtol=1e-15, rtol=8.9e-16)
-    _, ell, c_lo, T, hi_end = flat_solution(pb)
+    pb_c = brentq(lambda x: mismatch(x, _COARSE), grid[i], grid[i + 1], xtol=1e-15, rtol=1e-9)
+    pb = _polish(lambda x, res: mismatch(x, res), pb_c, grid[i], grid[i + 1], fine)
+    _, ell, c_lo, T, hi_end = memo[(float(pb), fine)]
     if ell < _ELL_FLAT:
-        prof = periodic_from_clusters(model, pb, T + math.exp(ell), End("cluster", c_lo, ell), hi_end, n=n)
-        return finish(prof, float(ell), "bead")
+        prof = periodic_from_clusters(model, pb, T + math.exp(ell), End("cluster", c_lo, ell), hi_end,
+                                      n=fine[0], n_gauss=fine[1])
+        if accept(prof, "bead"):
+            return finish(prof, float(ell), "bead")
 
     # ---- regime "newton": moderate eps, full quadrature in (pbar, ell)
-    def state(x):
+    def state(x, res):
         pb_, ell_ = x
         k_, c_lo_, hm_, c_hi_ = _states(model, pb_)
         T_ = float(model.uniform_tension(c_lo_)) + math.exp(ell_)
         hi_ = _upper_end(model, kt, pb_, T_, hm_, c_hi_)
         if hi_ is None:
             raise NoSolutionError("no upper turning point")
-        return periodic_from_clusters(model, pb_, T_, End("cluster", c_lo_, ell_), hi_, n=n)
+        return periodic_from_clusters(model, pb_, T_, End("cluster", c_lo_, ell_), hi_, n=res[0], n_gauss=res[1])
 
-    prof, x = _newton(state, np.array([pb, ell]), lam, Vt, (1e-7 * max(abs(pb - co.pbar), 1e-6), 1e-6), model.alpha)
-    return finish(prof, float(x[1]), "newton")
+    prof, x = _solve(state, np.array([pb, ell]), lam, Vt, (1e-7 * max(abs(pb - co.pbar), 1e-6), 1e-6), model.alpha,
+                     fine)
+    if accept(prof, "newton"):
+        return finish(prof, float(x[1]), "newton")
+    raise ConvergenceError(
+        f"periodic_state: no regime meets tol={tol:g} at alpha={model.alpha!r}, period={lam!r} "
+        f"(error estimates and volume/period errors per regime: {rejected})", {"rejected": rejected})
 
 
-def _coas_state(model, x, n):
+def _polish(f, x0, lo, hi, fine):
+    """Root of the fine mismatch ``f(x, fine)`` next to the coarse root ``x0``: Newton steps with the
+    slope of the (cheap) coarse mismatch, which agrees with the fine one to ~1e-10; each step is
+    checked on the fine mismatch, and Brent on [lo, hi] is the fall-back."""
+    dx = max(1e-7 * abs(x0), 1e-12)
+    slope = (f(x0 + dx, _COARSE) - f(x0 - dx, _COARSE)) / (2 * dx)
+    x, fx = x0, f(x0, fine)
+    for _ in range(6):
+        if fx == 0.0 or not (slope != 0.0 and math.isfinite(slope)):
+            break
+        xn = x - fx / slope
+        if not lo <= xn <= hi:
+            break
+        fn = f(xn, fine)
+        if abs(xn - x) <= 4.5e-16 * abs(xn) or abs(fn) >= abs(fx):
+            return xn if abs(fn) < abs(fx) else x
+        x, fx = xn, fn
+    else:
+        return x
+    return brentq(lambda v: f(v, fine), lo, hi, xtol=1e-15, rtol=8.9e-16)
+
+
+def _coas_state(model, x, res):
     """Periodic state with both ends plateaus: log eps of string and cylinder given; pbar from
     T_u(c_lo(p)) - T_u(c_hi(p)) = eps_hi - eps_lo (well conditioned: slope c_hi^2 - c_lo^2)."""
     ell_lo, ell_hi = x
@@ -309,43 +373,31 @@ def _coas_state(model, x, n):
         pb = brentq(delta, co.pbar - span, co.pbar + span, xtol=1e-16, rtol=8.9e-16)
     _, c_lo, _, c_hi = _states(model, pb)
     T = float(model.uniform_tension(c_lo)) + e_lo
-    return periodic_from_clusters(model, pb, T, End("cluster", c_lo, ell_lo), End("cluster", c_hi, ell_hi), n=n)
+    return periodic_from_clusters(model, pb, T, End("cluster", c_lo, ell_lo), End("cluster", c_hi, ell_hi),
+                                  n=res[0], n_gauss=res[1])
 
 
-def _newton(state, x, lam, Vt, steps, alpha, tol=1e-13, maxit=40):
-    """Damped Newton on (wavelength/lam - 1, volume/Vt - 1) = 0 with a finite-difference Jacobian of
-    the (smooth, spectrally accurate) quadrature."""
+def _solve(state, x, lam, Vt, steps, alpha, fine, tol=1e-13):
+    """Newton (:func:`capelastic.numerics.newton.newton`) on (wavelength/lam - 1, volume/Vt - 1) = 0:
+    the residual from the fine quadrature, the Jacobian by finite differences of the coarse one
+    (accurate to ~1e-10: the iteration still converges, at a rate of that size)."""
+    from ...numerics.newton import fd_jacobian, newton
 
-    def residual(x):
-        prof = state(x)
-        return np.array([prof.wavelength / lam - 1, prof.volume / Vt - 1]), prof
+    last = {}
 
-    hist = []
-    r, prof = residual(x)
-    for it in range(maxit):
-        hist.append((x.copy(), r.copy()))
-        if np.max(np.abs(r)) < tol:
-            return prof, x
-        J = np.empty((2, 2))
-        for j in range(2):
-            xp = x.copy()
-            xp[j] += steps[j]
-            J[:, j] = (residual(xp)[0] - r) / steps[j]
-        dx = np.linalg.solve(J, -r)
-        t = 1.0
-        ok = False
-        for _ in range(30):
-            xn = x + t * dx
-            try:
-                rn, pn = residual(xn)
-                if np.max(np.abs(rn)) < np.max(np.abs(r)):
-                    ok = True
-                    break
-            except (NoSolutionError, ValueError):
-                pass
-            t *= 0.5
-        if not ok:
-            break
-        x, r, prof = xn, rn, pn
-    raise ConvergenceError(f"selected_state: Newton did not converge at alpha={alpha!r} "
-                           f"(last residual {r}, {len(hist)} iterations)", {"history": hist})
+    def residual_at(x, res):
+        prof = state(x, res)
+        if res == fine:
+            last["prof"], last["x"] = prof, np.array(x, copy=True)
+        return np.array([prof.wavelength / lam - 1, prof.volume / Vt - 1])
+
+    jac = lambda x: fd_jacobian(lambda v: residual_at(v, _COARSE), x, residual_at(x, _COARSE), steps)  # noqa: E731
+    try:
+        res = newton(lambda x: residual_at(x, fine), x, jacobian=jac, tol=tol, maxiter=40, line_search=True,
+                     max_backtracks=29, what=f"periodic state (alpha={alpha!r})")
+    except (NoSolutionError, ValueError) as exc:
+        raise ConvergenceError(f"periodic state: Newton left the admissible states at alpha={alpha!r} ({exc})",
+                               {}) from None
+    if not np.array_equal(last.get("x"), res.x):
+        residual_at(res.x, fine)
+    return last["prof"], res.x
