@@ -29,6 +29,11 @@ from ..results.phase_map import DYNAMICS_AMPLITUDE, DYNAMICS_STOP_GROWTH_TIMES, 
 
 
 
+#: Quadrature of the solitary beads of the BOAS band: the band is a graphical criterion (sphericity
+#: above a threshold), for which this resolution's ~1e-7 error in h is ample.
+BAND_QUADRATURE = (10, 8)
+
+
 def _boas_band(model: SlenderModel, threshold: float, n: int = 40):
     """(R_lo, R_hi): range of bead radii on the solitary-bead family with sphericity > threshold."""
     co = model.coexistence()
@@ -38,7 +43,7 @@ def _boas_band(model: SlenderModel, threshold: float, n: int = 40):
     R, S = [], []
     for x in u:
         try:
-            b = model.bead(co.pbar + (p_hi - co.pbar) * x)
+            b = model.bead(co.pbar + (p_hi - co.pbar) * x, n=BAND_QUADRATURE[0], n_gauss=BAND_QUADRATURE[1])
         except (NoSolutionError, ValueError):
             continue
         R.append(b.h_max)

@@ -113,6 +113,21 @@ def _spinodal_radii(kt, par, alpha, lo, hc, hi):
     return x1, x2, s1, s2
 
 
+def pressure_root(model, pbar: float, a: float, b: float) -> float:
+    """The uniform state of pressure ``pbar`` on a monotone branch ``[a, b]`` of P (compiled Brent;
+    its residual is checked).  Raises NoSolutionError if ``pbar`` is outside ``P([a, b])``."""
+    kP = int(_table(model)[K_P])
+    x, fx, _, st = brent(0, kP, float(pbar), float(a), float(b), model.par, _DF, _DI, _XTOL, _RTOL, _MAXITER)
+    if st != STATUS_OK:
+        raise NoSolutionError(f"pbar={pbar!r}: no uniform state of that pressure in [{a:.6g}, {b:.6g}] at "
+                              f"alpha={model.alpha!r}")
+    return float(x)
+
+
+_DF = np.zeros(1)
+_DI = np.zeros(1, dtype=np.int64)
+
+
 # --------------------------------------------------------------------------- public API
 def _model_of(material_or_model):
     from ...models import SlenderModel

@@ -212,9 +212,7 @@ def coexistence_profile(model: SlenderModel, *, n: int = N_CHEB, n_gauss: int = 
 
 def _thread_state(model: SlenderModel, pbar: float) -> float:
     """Thin stable uniform state with pressure pbar (the thread of a bead)."""
-    from scipy.optimize import brentq
-
-    from .coexistence import spinodal_radii
+    from .coexistence import pressure_root, spinodal_radii
 
     hs1, hs2 = spinodal_radii(model)
     lo, _ = model.scan_range()
@@ -224,7 +222,7 @@ def _thread_state(model: SlenderModel, pbar: float) -> float:
             f"pbar={pbar!r} has no thread: the thin uniform branch spans {P(lo):.6g} < pbar < {P(hs1):.6g} at "
             f"alpha={model.alpha!r}"
         )
-    return brentq(lambda x: P(x) - pbar, lo, hs1, xtol=1e-16, rtol=8.9e-16)
+    return pressure_root(model, pbar, lo, hs1)
 
 
 def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS) -> Profile:
@@ -238,9 +236,7 @@ def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_
     :math:`\approx 2/\bar p` on the thread :math:`(2\alpha)^{-1/3}` (``h_th``).  The bead's top is
     at :math:`z = 0`.
     """
-    from scipy.optimize import brentq
-
-    from .coexistence import coexistence
+    from .coexistence import coexistence, pressure_root
 
     pbar = float(pbar)
     if not math.isfinite(pbar):
@@ -257,7 +253,7 @@ def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_
     Tb = float(model.uniform_tension(hth))
     kt = profile_table(model)
     # the cylinder-branch uniform state with the same pressure: F has a local minimum < 0 there
-    hc3 = brentq(lambda x: model.uniform_pressure(x) - pbar, hs2, model.scan_range()[1], xtol=1e-15)
+    hc3 = pressure_root(model, pbar, hs2, model.scan_range()[1])
     hm = Q.root_F1(hth + 1e-9 * (hc3 - hth), hs2, pbar, kt, model.par)
     b = Q.root_F(hm, hc3, pbar, Tb, kt, model.par)
     if not math.isfinite(b):

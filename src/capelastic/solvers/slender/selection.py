@@ -32,7 +32,6 @@ from ...errors import ConvergenceError, NoSolutionError
 from ...models import SlenderModel
 from ...numerics import quadrature as Q
 from ...models.base import finite
-from ...numerics.roots import STATUS_OK, brent
 from ...results.selection import PeriodicState, SelectedState
 from . import coexistence as C
 from .coexistence import coexistence
@@ -42,8 +41,6 @@ from .profiles import End, build_branch, periodic_from_clusters, profile_table
 #: T shifted by less than rounding): the string length is then exactly linear in log eps.
 _ELL_FLAT = -120.0
 _ELL_REF = -1000.0
-_DF = np.zeros(1)
-_DI = np.zeros(1, dtype=np.int64)
 
 
 def bead_asymptote(Oh: float, material=None, prestretch: float = 1.0) -> float:
@@ -155,14 +152,7 @@ def _states(model: SlenderModel, pbar: float):
     co = coexistence(model)
     hs1, hs2 = co.spinodal
     lo, hi = model.scan_range()
-    kP = int(model.kernel_table(C.LAYOUT, "uniform")[C.K_P])
-    out = []
-    for a, b in ((lo, hs1), (hs1, hs2), (hs2, hi)):
-        x, fx, _, st = brent(0, kP, float(pbar), a, b, model.par, _DF, _DI, 1e-300, 4.5e-16, 200)
-        if st != STATUS_OK:
-            raise NoSolutionError(f"pbar={pbar!r}: no uniform state of that pressure in [{a:.6g}, {b:.6g}] at "
-                                  f"alpha={model.alpha!r}")
-        out.append(x)
+    out = [C.pressure_root(model, pbar, a, b) for a, b in ((lo, hs1), (hs1, hs2), (hs2, hi))]
     return kt, out[0], out[1], out[2]
 
 
