@@ -1,13 +1,19 @@
 """Work-precision of the COAS front at alpha = 102 (neo-Hookean): capelastic's quadrature against
-scipy solve_ivp (DOP853, LSODA) on the second-order profile equation nd_P, measured in one run.
+scipy solve_ivp, measured in one run, on two forms a user would write:
+
+* the first-order form ``nd_T``: :math:`h' = \sqrt{f(h)}` from the tension integral, integrated from
+  h = 1 (z = 0) towards both plateaus, each with a terminal event when h' has fallen to 1e-12 of
+  its maximum (beyond it h is the plateau) -- the strongest simple baseline (DOP853);
+* the second-order form ``nd_P`` from the middle of the front (DOP853, LSODA).
 
 Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_profiles.py
 
-The error is max |h(z) - h_ref(z)| over 120 points of z in [-3, 30], with the reference from a
-40-digit mpmath quadrature of z(h) (independent of both solvers): for a computed pair (z_i, h_i)
-the error in h is |z_i - z_ref(h_i)| * |h'(h_i)|.  The time is what a user waits for the whole
-front, once compiled: capelastic = build the front + evaluate h at the 120 points; solve_ivp =
-integrate from the middle of the front to both ends with dense output + evaluate.
+The error is max |h(z) - h_ref(z)| over 41 points of z in [-3, 30] (z measured from h = 1 for every
+method), with the reference from a 40-digit mpmath quadrature of z(h) (independent of all
+solvers): for a computed pair (z_i, h_i) the error in h is |z_i - z_ref(h_i)| * |h'(h_i)|, so a
+point is never compared with a lucky grid value.  The time is what a user waits for the whole
+front, once compiled: capelastic = build the front + evaluate h at the 41 points; solve_ivp =
+integrate with dense output + evaluate.
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ from capelastic.solvers.slender.profiles import End, build_branch
 from capelastic.results.profile import Profile
 
 ALPHA = 102.0
-Z = np.linspace(-3.0, 30.0, 120)
+Z = np.linspace(-3.0, 30.0, 41)
 
 
 def reference():
@@ -41,7 +47,7 @@ def reference():
         D = T - (1 / (2 * h**2) + h**4) / a + pb * h**2
         return mp.sqrt((4 * h**2 - D**2) / D**2)
 
-    hmid = (h1 + h2) / 2
+    h0 = mp.mpf(1)  # z = 0 where h = 1, for every method
 
     def err(z, h):
         out = 0.0
@@ -51,7 +57,7 @@ def reference():
                 # beyond the plateau: the error is the distance from the band
                 out = max(out, float(max(h1 - hi, hi - h2, 0)))
                 continue
-            zr = mp.quad(lambda x: 1 / slope(x), [hmid, hi])
+            zr = mp.quad(lambda x: 1 / slope(x), [h0, hi])
             out = max(out, float(abs(zi - zr) * slope(hi)))
         return out
 
@@ -60,12 +66,10 @@ def reference():
 
 def ours(model, n, ng):
     co = model.coexistence()
-    k = model.kernels("profile")
-
     def run():
         d = build_branch(model, co.pbar, co.Tbar, End("cluster", co.h1), End("cluster", co.h2), n=n, n_gauss=ng)
         p = Profile(model, "front", d)
-        p._shift(float(p._z_of_rising(np.array([0.5 * (co.h1 + co.h2)]))[0]))
+        p._shift(float(p._z_of_rising(np.array([1.0]))[0]))  # z = 0 at h = 1, like the baselines
         return p.h(Z)
 
     return run
@@ -80,7 +84,7 @@ def baseline(method, rtol, h1, h2, pb, T):
         Pel = (2 * h * h - 1 / (2 * h**4)) / a
         return [hp, q / h + q**1.5 * (Pel - pb)]
 
-    hm = 0.5 * (h1 + h2)
+    hm = 1.0
     D = T - (1 / (2 * hm**2) + hm**4) / a + pb * hm**2
     s0 = math.sqrt((4 * hm * hm - D * D) / (D * D))
 
@@ -88,6 +92,41 @@ def baseline(method, rtol, h1, h2, pb, T):
         fw = solve_ivp(rhs, (0, Z[-1]), [hm, s0], method=method, rtol=rtol, atol=rtol * 1e-2, dense_output=True)
         bw = solve_ivp(rhs, (0, Z[0]), [hm, s0], method=method, rtol=rtol, atol=rtol * 1e-2, dense_output=True)
         return np.where(Z >= 0, fw.sol(np.maximum(Z, 0))[0], bw.sol(np.minimum(Z, 0))[0])
+
+    return run
+
+
+def baseline_nd_T(rtol, h1, h2, pb, T):
+    """The first-order form: h' = sqrt(f(h)) from nd_T, from h = 1 to both plateaus (terminal events)."""
+    a = ALPHA
+
+    def slope(h):
+        D = T - (1 / (2 * h**2) + h**4) / a + pb * h**2
+        return math.sqrt(max((4 * h * h - D * D) / (D * D), 0.0))
+
+    smax = max(slope(x) for x in np.linspace(h1, h2, 200)[1:-1])
+
+    def rhs(z, y):  # the rising front: dh/dz = +sqrt(f(h)) in both directions of integration
+        return [slope(y[0])]
+
+    def flat(z, y):  # h' has fallen to 1e-12 of its maximum: the plateau, to rounding
+        return slope(y[0]) - 1e-12 * smax
+
+    flat.terminal = True
+
+    def run():
+        fw = solve_ivp(rhs, (0, Z[-1]), [1.0], method="DOP853", rtol=rtol, atol=rtol * 1e-2, dense_output=True,
+                       events=flat)
+        bw = solve_ivp(rhs, (0, Z[0]), [1.0], method="DOP853", rtol=rtol, atol=rtol * 1e-2, dense_output=True,
+                       events=flat)
+        out = np.empty_like(Z)
+        for i, z in enumerate(Z):
+            s = fw if z >= 0 else bw
+            if abs(z) <= abs(s.t[-1]):
+                out[i] = s.sol(z)[0]
+            else:
+                out[i] = h2 if z >= 0 else h1
+        return out
 
     return run
 
@@ -114,13 +153,19 @@ def main():
             run = ours(model, n, ng)
             rows.append((f"capelastic n={n} gauss={ng} grade={first:g}x{growth:g}", timed(run), err(Z, run())))
     P.PANEL_FIRST, P.PANEL_GROWTH = defaults
+    for rtol in (1e-8, 1e-10, 1e-11, 1e-12, 1e-13):
+        run = baseline_nd_T(rtol, h1, h2, pb, T)
+        try:
+            rows.append((f"solve_ivp nd_T DOP853 rtol={rtol:g}", timed(run, number=1), err(Z, run())))
+        except Exception as exc:  # noqa: BLE001
+            rows.append((f"solve_ivp nd_T DOP853 rtol={rtol:g}", math.nan, f"failed: {exc}"))
     for method in ("DOP853", "LSODA"):
         for rtol in (1e-6, 1e-8, 1e-10, 1e-12, 1e-13):
             run = baseline(method, rtol, h1, h2, pb, T)
             try:
-                rows.append((f"solve_ivp {method} rtol={rtol:g}", timed(run, number=1), err(Z, run())))
+                rows.append((f"solve_ivp nd_P {method} rtol={rtol:g}", timed(run, number=1), err(Z, run())))
             except Exception as exc:  # noqa: BLE001
-                rows.append((f"solve_ivp {method} rtol={rtol:g}", math.nan, f"failed: {exc}"))
+                rows.append((f"solve_ivp nd_P {method} rtol={rtol:g}", math.nan, f"failed: {exc}"))
     print(f"COAS front, neo-Hookean, alpha = {ALPHA}; error = max |h - h_ref| over {len(Z)} points in z in [-3, 30]")
     print(f"{'method':46s} {'time [ms]':>10s} {'max error':>12s}")
     for name, t, e in rows:

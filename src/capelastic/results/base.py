@@ -41,6 +41,19 @@ def _now_provenance() -> dict:
     return _provenance()
 
 
+_PROV_STATIC: dict = {}
+
+
+def cached_provenance() -> dict:
+    """Provenance with the library versions looked up once per process (cheap: for results that
+    are created many times inside searches); the creation time is current."""
+    import datetime as _dt
+
+    if not _PROV_STATIC:
+        _PROV_STATIC.update(_provenance())
+    return {**_PROV_STATIC, "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")}
+
+
 @attrs.define(eq=False, kw_only=True)
 class Result:
     """Base class of every solver result (see the module docstring)."""
@@ -53,7 +66,7 @@ class Result:
 
     parameters: dict = attrs.field(factory=dict)
     material: object = None
-    provenance: dict = attrs.field(factory=_now_provenance, repr=False)
+    provenance: dict = attrs.field(factory=lambda: cached_provenance(), repr=False)
 
     def __init_subclass__(cls, **kw):
         super().__init_subclass__(**kw)

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import CheckpointError
 from ._hdf5 import write_dataset
-from .base import Result
+from .base import Result, cached_provenance as _provenance
 
 _ARRAYS = ("kinds", "prm", "tt", "z0", "zlo", "V0", "hend", "ch", "cz", "cZ", "cV", "ext_lo", "ext_hi", "qd")
 _SCALARS = ("z_lo", "z_hi", "V_total", "h_m", "n", "n_gauss", "error_estimate", "pbar", "Tbar")
@@ -68,7 +68,9 @@ class Profile(Result):
     def __init__(self, model, kind: str, data: dict):
         from ..numerics import quadrature as Q
 
-        self.__attrs_init__(kind=kind, data=data, model=model, parameters=model.parameters, material=model.material)
+        # a profile is built many times inside searches: no validation, no provenance lookup here
+        self.kind, self.data, self.model = kind, data, model
+        self.parameters, self.material, self.provenance = model.parameters, model.material, _provenance()
         self._Q = Q
         self._kt = model.kernel_table(Q.LAYOUT, "profile")
         self._qd = data["qd"]

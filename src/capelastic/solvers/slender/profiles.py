@@ -47,6 +47,7 @@ TAIL_XI = 2.0
 TAIL_FRACTION = 0.25
 
 _GL: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+_QD: dict = {}
 
 
 def _gauss(k: int):
@@ -59,12 +60,18 @@ def quad_data(model: SlenderModel, k: int) -> np.ndarray:
     """[K, s_lo, s_hi, nodes, weights]: a Gauss-Legendre rule plus the singular radii of the elastic
     energy (h = 0 and the material's locking radii), towards which the Taylor-remainder integrals
     grade their panels."""
-    gx, gw = _gauss(k)
-    if model.material.domain_expr() is not None:
-        lo, hi = model.admissible_range()
-    else:
-        lo, hi = 0.0, math.inf
-    return np.ascontiguousarray(np.concatenate([[k, max(lo, 0.0), hi], gx, gw]))
+    key = (model.structure_key, tuple(model.par[1:]), int(k))  # alpha-independent
+    qd = _QD.get(key)
+    if qd is None:
+        gx, gw = _gauss(k)
+        if model.material.domain_expr() is not None:
+            lo, hi = model.admissible_range()
+        else:
+            lo, hi = 0.0, math.inf
+        qd = _QD[key] = np.ascontiguousarray(np.concatenate([[k, max(lo, 0.0), hi], gx, gw]))
+        if len(_QD) > 256:
+            _QD.pop(next(iter(_QD)))
+    return qd
 
 
 def profile_table(model: SlenderModel) -> np.ndarray:
