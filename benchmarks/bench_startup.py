@@ -4,7 +4,12 @@ cache, and which kernel modules each run compiled or loaded.
 Run:  .venv/bin/python benchmarks/bench_startup.py [--phase-map]
 
 `capelastic coexistence --alpha 102 --json` (goal: <= 2 s warm); with --phase-map also the main job
-`capelastic phase-map` end to end, cold and warm.
+`capelastic phase-map` end to end: cold (nothing compiled for the law), warm, and for a second law
+(Gent) on a kernel cache that is warm for the package's generic numerics but cold for that law
+(goals: <= 10 s for a new law, <= 3 s warm for neo-Hookean and Gent).
+
+The generic numerics are compiled once per installation into the package's own numba cache; the
+"empty cache" rows empty only the kernel cache of the laws (``CAPELASTIC_CACHE_DIR``).
 """
 
 from __future__ import annotations
@@ -50,7 +55,9 @@ def main():
     report("capelastic coexistence --alpha 102 --json", ["coexistence", "--alpha", "102", "--json"], 5)
     report("capelastic profile --alpha 102 (COAS front)", ["profile", "--alpha", "102", "-o", "front.h5"])
     if "--phase-map" in sys.argv:
-        report("capelastic phase-map", ["phase-map", "-o", "pm.h5", "--plot", "pm.png"], 1)
+        report("capelastic phase-map", ["phase-map", "-o", "pm.h5", "--plot", "pm.png"], 2)
+        report("capelastic phase-map --material gent --Jm 10",
+               ["phase-map", "--material", "gent", "--Jm", "10", "-o", "pm.h5", "--plot", "pm.png"], 2)
 
 
 if __name__ == "__main__":
