@@ -101,6 +101,43 @@ class AxisymmetricPhysics(Physics):
         return sigma
 
     @cached_property
+    def invariants_expr(self) -> tuple:
+        r""":math:`(I_1, I_2)` of the axisymmetric F as expressions of ``F_SYMBOLS``."""
+        F = axisymmetric_gradient(*F_SYMBOLS)
+        C = F.T * F
+        i1 = C.trace()
+        return sp.expand(i1), sp.expand((i1**2 - (C * C).trace()) / 2)
+
+    @cached_property
+    def constitutive_exprs(self) -> tuple:
+        r"""``(W, P, dP)``: the strain energy of an axisymmetric F, its plain gradient
+        :math:`P_i = \partial W/\partial F_i` (the elastic first Piola-Kirchhoff components
+        :math:`P_{rR}, P_{rZ}, P_{zR}, P_{zZ}, P_{\theta\Theta}`, the pressure excluded) and
+        :math:`\partial P_i/\partial F_j`, for ``F_SYMBOLS`` (units mu).  With the pressure as the
+        Lagrange multiplier of :math:`J = 1` in :math:`\int[W - p(J-1)]` the full stress is
+        :math:`P - p\,\partial J/\partial F` (for I2-dependent laws this p differs from the one of
+        :func:`capelastic.materials.stresses` by :math:`2W_2 I_2`; the Cauchy stress is the same)."""
+        self.note("constitutive")
+        from ..materials import I1, I2
+
+        i1, i2 = self.invariants_expr
+        W = self.energy.elastic.material.energy_expr().subs({I1: i1, I2: i2})
+        P = tuple(sp.diff(W, f) for f in F_SYMBOLS)
+        dP = tuple(tuple(sp.diff(Pi, f) for f in F_SYMBOLS) for Pi in P)
+        return W, P, dP
+
+    @cached_property
+    def domain_F_expr(self):
+        """The material's domain constraint (> 0 where W is defined) for an axisymmetric F, or None."""
+        from ..materials import I1, I2
+
+        g = self.energy.elastic.material.domain_expr()
+        if g is None:
+            return None
+        i1, i2 = self.invariants_expr
+        return g.subs({I1: i1, I2: i2})
+
+    @cached_property
     def tangent_expr(self) -> tuple:
         r""":math:`\partial\sigma_{ab}/\partial F_k`: tuple of 4 x 5 expressions of ``F_SYMBOLS``,
         components ``STRESS_COMPONENTS`` x ``F_SYMBOLS`` (row-major)."""
@@ -112,6 +149,13 @@ class AxisymmetricPhysics(Physics):
 
 def _build_tangent(ph: AxisymmetricPhysics):
     return [codegen.Kernel("dsigma", ph.tangent_expr, F_SYMBOLS)]
+
+
+def _build_constitutive(ph: AxisymmetricPhysics):
+    W, P, dP = ph.constitutive_exprs
+    g = ph.domain_F_expr
+    outs = (W, *P, *[e for row in dP for e in row], g if g is not None else sp.Float(1.0))
+    return [codegen.Kernel("constitutive", outs, F_SYMBOLS, True)]
 
 
 class AxisymmetricModel(Model):
@@ -131,7 +175,7 @@ class AxisymmetricModel(Model):
     :mod:`capelastic.solvers.axisymmetric.stability`; the model itself never imports a solver.
     """
 
-    KERNEL_KINDS = {"tangent": _build_tangent}
+    KERNEL_KINDS = {"tangent": _build_tangent, "constitutive": _build_constitutive}
     SHAPED_BY = ("capelastic.models.axisymmetric", "capelastic.models.base", "capelastic.materials._kinematics",
                  "capelastic.materials._base", "capelastic.materials._laws")
     PHYSICS = AxisymmetricPhysics
@@ -168,6 +212,33 @@ class AxisymmetricModel(Model):
         r"""Numerical :math:`\partial\sigma_{ab}/\partial F_k` at ``F0`` (units mu), shape (4, 5)."""
         k = self.kernels("tangent")
         return np.array(k.dsigma(*[float(v) for v in F0], self.par)).reshape(4, 5)
+
+    def constitutive(self, F, energy: bool = False):
+        r"""Vectorised constitutive law of the material: ``(P, dP)`` (and ``W`` with ``energy``) at
+        the N deformation gradients ``F`` (shape (5, N), components ``F_SYMBOLS``); P (5, N),
+        dP (5, 5, N), units mu.  Generated from W by sympy and compiled (kind ``"constitutive"``).
+
+        Raises AdmissibilityError where F is outside the material's domain (e.g. Gent beyond
+        locking), naming the first such point.
+        """
+        from ..codegen.abi import eval_array
+        from ..errors import AdmissibilityError
+
+        F = np.ascontiguousarray(F, dtype=np.float64)
+        if F.ndim != 2 or F.shape[0] != 5:
+            raise ValueError(f"F must have shape (5, N), got {F.shape}")
+        ks = self.kernels("constitutive")
+        out = eval_array(ks.address("constitutive"), F, self.par, 32)
+        g = out[31]
+        bad = ~(g > 0) | ~np.all(np.isfinite(out[:31]), axis=0)
+        if bad.any():
+            j = int(np.argmax(bad))
+            raise AdmissibilityError(
+                f"{self.material!r}: deformation outside the material's domain at {int(bad.sum())} of {F.shape[1]} "
+                f"points (first: F = {dict(zip([s.name for s in F_SYMBOLS], F[:, j].round(6)))}, constraint {g[j]!r})")
+        P = out[1:6]
+        dP = out[6:31].reshape(5, 5, -1)
+        return (P, dP, out[0]) if energy else (P, dP)
 
     @cached_property
     def stiffness(self) -> np.ndarray:
