@@ -7,6 +7,7 @@ import sys
 
 import attrs
 import mpmath as mp
+import mpmath
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -282,3 +283,55 @@ def test_pbar_is_the_constant_and_callable_along_the_profile():
     assert isinstance(f.pbar, float)
     assert np.allclose(f.pbar(z), float(f.pbar), rtol=1e-11)
     assert np.array_equal(f.pbar(z), f.pbar_of(z))
+
+
+@pytest.mark.parametrize("rel", [1e-6, 1e-9, 1e-12])
+def test_bead_close_to_the_coexistence_pressure_matches_mpmath(rel):
+    """Near pbar_COAS the bead is a long cylinder whose top is a near-double root: carried as a
+    cluster, its error estimate stays small (instead of growing like 1/sqrt(rel)) and h is right to
+    what double precision can resolve.  Reference: 40 digits for the exact problem of the given
+    double pbar (thread, tension and top from pbar), with its condition number
+    kappa = |d h_top/d pbar| pbar / h_top (the top moves ~1e6 times faster than pbar at rel = 1e-12)."""
+    m = ce.SlenderModel(ce.NeoHookean(), 102.0)
+    co = m.coexistence()
+    pb = co.pbar * (1 + rel)
+    b = m.bead(pb)
+    assert b.error_estimate < 1e-12
+    mpmath.mp.dps = 40
+    a = mpmath.mpf(102)
+    P = lambda h: 1 / h + (2 * h**2 - 1 / (2 * h**4)) / a  # noqa: E731
+    Tu = lambda h: h + (1 / h**2 - h**4) / a  # noqa: E731
+    E = lambda h: (1 / (2 * h**2) + h**4) / a  # noqa: E731  (neo-Hookean, with the 3/2 h^2 offset)
+
+    def top(p):
+        hth = mpmath.findroot(lambda h: P(h) - p, mpmath.mpf(b.h_min))
+        c = mpmath.findroot(lambda h: P(h) - p, mpmath.mpf(co.h2))  # the cylinder state: F's local minimum
+        T = Tu(hth)
+        F = lambda h: 2 * h - T + E(h) - p * h**2  # noqa: E731
+        # the top is the root of F just below c (bracketed: the other root lies just above c)
+        return mpmath.findroot(F, (c - mpmath.mpf("0.5"), c), solver="anderson"), F
+
+    p = mpmath.mpf(pb)
+    htop, F = top(p)
+    dp = p * mpmath.mpf(10) ** -25
+    kappa = float(abs((top(p + dp)[0] - htop) / dp) * p / htop)
+    allowed = 1e-13 + 50 * kappa * 2.2e-16
+    assert abs(float(htop) - b.h_max) < allowed * b.h_max
+
+    def zref(h):  # z of the rising branch, top at z = 0; h = htop - s^2 removes the 1/sqrt singularity
+        def dz(s):
+            x = htop - s * s
+            Fx = F(x)
+            if Fx <= 0:  # nodes within the 40-digit root's own error of the endpoint (s < 1e-18)
+                return mpmath.mpf(0)
+            return 2 * s * (2 * x - Fx) / mpmath.sqrt(Fx * (4 * x - Fx))
+
+        S = mpmath.sqrt(htop - h)
+        return -mpmath.quad(dz, [0, S / 2, S])
+
+    worst = 0.0
+    for zv in (-0.5, -2.0, -6.0):
+        hv = float(b.h(np.array([zv]))[0])
+        slope = abs(float(b.slope(np.array([zv]))[0]))
+        worst = max(worst, abs(zv - float(zref(mpmath.mpf(hv)))) * slope)
+    assert worst < allowed * b.h_max

@@ -97,6 +97,11 @@ class Profile(Result):
         return self.data["error_estimate"]
 
     @property
+    def tolerance(self) -> float:
+        """The tolerance the profile was asked for (its error estimate is below it); NaN if none."""
+        return float(self.data.get("tolerance", math.nan))
+
+    @property
     def half_period(self) -> float:
         return self.data["z_hi"] - self.data["z_lo"]
 

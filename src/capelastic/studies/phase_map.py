@@ -22,16 +22,17 @@ import time
 
 import numpy as np
 
-from ..errors import NoSolutionError
+from ..errors import ConvergenceError, NoSolutionError
 from ..models import SlenderModel
 from ..results.phase_map import DYNAMICS_AMPLITUDE, DYNAMICS_STOP_GROWTH_TIMES, PhaseMap
 
 
 
 
-#: Quadrature of the solitary beads of the BOAS band: the band is a graphical criterion (sphericity
-#: above a threshold), for which this resolution's ~1e-7 error in h is ample.
+#: Quadrature of the solitary beads of the BOAS band and the tolerance it is held to: the band is a
+#: graphical criterion (sphericity above a threshold), for which ~1e-7 in h is ample.
 BAND_QUADRATURE = (10, 8)
+BAND_TOL = 1e-4
 
 
 def _boas_band(model: SlenderModel, threshold: float, n: int = 40):
@@ -43,9 +44,10 @@ def _boas_band(model: SlenderModel, threshold: float, n: int = 40):
     R, S = [], []
     for x in u:
         try:
-            b = model.bead(co.pbar + (p_hi - co.pbar) * x, n=BAND_QUADRATURE[0], n_gauss=BAND_QUADRATURE[1])
-        except (NoSolutionError, ValueError):
-            continue
+            b = model.bead(co.pbar + (p_hi - co.pbar) * x, n=BAND_QUADRATURE[0], n_gauss=BAND_QUADRATURE[1],
+                           tol=BAND_TOL)
+        except (NoSolutionError, ValueError, ConvergenceError):
+            continue  # a bead outside the family's range, or one the band's quadrature does not resolve
         R.append(b.h_max)
         S.append(b.sphericity)
     R, S = np.array(R), np.array(S)

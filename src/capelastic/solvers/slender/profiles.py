@@ -201,7 +201,8 @@ def _end_z(end: End, ext, z_panel_end, side):
 
 
 # ------------------------------------------------------------------------------ public solvers
-def coexistence_profile(model: SlenderModel, *, n: int = N_CHEB, n_gauss: int = N_GAUSS) -> Profile:
+def coexistence_profile(model: SlenderModel, *, n: int = N_CHEB, n_gauss: int = N_GAUSS,
+                        tol: float = 1e-10) -> Profile:
     r"""The COAS front: the heteroclinic profile from the thread :math:`h_1` to the cylinder :math:`h_2`.
 
     Both plateaus are double roots of :math:`h'^2` and are factored out exactly, so
@@ -214,6 +215,7 @@ def coexistence_profile(model: SlenderModel, *, n: int = N_CHEB, n_gauss: int = 
     data = build_branch(model, co.pbar, co.Tbar, End("cluster", co.h1), End("cluster", co.h2), n=n, n_gauss=n_gauss)
     prof = Profile(model=model, kind="front", data=data)
     prof._shift(float(prof._z_of_rising(np.array([0.5 * (co.h1 + co.h2)]))[0]))
+    _check_estimate(prof, tol, f"coexistence_profile at alpha={model.alpha!r}")
     return prof
 
 
@@ -232,7 +234,8 @@ def _thread_state(model: SlenderModel, pbar: float) -> float:
     return pressure_root(model, pbar, lo, hs1)
 
 
-def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS) -> Profile:
+def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS, tol: float = 1e-10,
+         near: float = 0.1) -> Profile:
     r"""A solitary bead on an infinite thread (homoclinic orbit; BOAS of the paper's Fig. 2b).
 
     The thread is the thin stable uniform state with :math:`P(h_{th}) = \bar p` and the tension is
@@ -241,7 +244,13 @@ def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_
     grows into a long cylinder of radius :math:`h_2` (the saturation at :math:`\bar R\sim\alpha^{1/3}`),
     and for large :math:`\alpha` and moderate :math:`\bar p` it is a sphere of radius
     :math:`\approx 2/\bar p` on the thread :math:`(2\alpha)^{-1/3}` (``h_th``).  The bead's top is
-    at :math:`z = 0`.
+    at :math:`z = 0`.  Near the coexistence pressure the top is a near-double root and is carried as
+    a cluster (``near``: relative distance to the cylinder state).
+
+    Raises
+    ------
+    ConvergenceError
+        If the quadrature's error estimate exceeds ``tol``.
     """
     from .coexistence import coexistence, pressure_root
 
@@ -266,14 +275,32 @@ def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_
     if not math.isfinite(b):
         raise NoSolutionError(f"pbar={pbar!r}: no bead top found between {hm:.6g} and {hc3:.6g}")
     model.check_radius(b, "bead radius")
-    data = build_branch(model, pbar, Tb, End("cluster", hth), End("simple", b), n=n, n_gauss=n_gauss)
+    # close to the coexistence pressure the top is a near-double root next to the cylinder state hc3
+    # (the bead is a long cylinder): carried as a cluster with eps = -F(hc3), log(eps) exact
+    eps = -Q._F(hc3, pbar, Tb, kt, model.par)
+    top = End("simple", b)
+    if eps > 0 and abs(hc3 - b) < near * abs(hc3 - hm) and Q._F2(hc3, pbar, kt, model.par) > 0:
+        top = End("cluster", hc3, math.log(eps))
+    data = build_branch(model, pbar, Tb, End("cluster", hth), top, n=n, n_gauss=n_gauss)
     prof = Profile(model=model, kind="bead", data=data)
     prof._shift(data["z_hi"])
+    _check_estimate(prof, tol, f"bead(pbar={pbar!r}) at alpha={model.alpha!r}")
     return prof
 
 
+def _check_estimate(prof, tol, what):
+    """Refuse a profile whose quadrature error estimate exceeds the tolerance asked for."""
+    from ...errors import ConvergenceError
+
+    tol = float(tol)
+    prof.data["tolerance"] = tol
+    if not prof.error_estimate <= tol:
+        raise ConvergenceError(f"{what}: the profile's error estimate {prof.error_estimate:.3g} exceeds tol={tol:g} "
+                               "(raise n / n_gauss, or tol)", {"error_estimate": prof.error_estimate, "tol": tol})
+
+
 def profile(model: SlenderModel, pbar: float, Tbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS,
-            near: float = 0.1) -> Profile:
+            near: float = 0.1, tol: float = 1e-10) -> Profile:
     r"""The periodic equilibrium profile with constants :math:`(\bar p, \bar T)` between its turning points.
 
     The turning points are consecutive roots of F with F > 0 (and D > 0) between them.  A turning
@@ -335,6 +362,7 @@ def profile(model: SlenderModel, pbar: float, Tbar: float, *, n: int = N_CHEB, n
     data = build_branch(model, pbar, Tbar, end(a, -1), end(b, +1), n=n, n_gauss=n_gauss)
     prof = Profile(model=model, kind="periodic", data=data)
     prof._shift(data["z_lo"])
+    _check_estimate(prof, tol, f"profile(pbar={pbar!r}, Tbar={Tbar!r}) at alpha={model.alpha!r}")
     return prof
 
 
