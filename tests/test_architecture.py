@@ -170,7 +170,7 @@ def test_solvers_leave_the_model_unchanged():
     before = dict(vars(m))
     par = m.par.copy()
     m.coexistence()
-    m.coexistence_profile(n=12, n_gauss=10)
+    m.coexistence_profile()
     m.fastest_mode(1.0)
     m.growth_rate(np.array([0.1, 0.2]), 1.0)
     m.selected_state(1.0)

@@ -19,7 +19,6 @@ for compiled kernels.  It never imports a solver; solvers talk to it through
 
 from __future__ import annotations
 
-import math
 from typing import Callable
 
 import attrs
@@ -191,19 +190,7 @@ class Model:
 
 
 def finite(name: str, value, lo=None, hi=None, *, lo_open=True, hi_open=True) -> float:
-    """A float parameter checked against its admissible range; ValueError naming all three."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}={value!r} must be a real number") from None
-    ok = math.isfinite(v)
-    if ok and lo is not None:
-        ok = v > lo if lo_open else v >= lo
-    if ok and hi is not None:
-        ok = v < hi if hi_open else v <= hi
-    if not ok:
-        lo_s = "-inf" if lo is None else f"{lo:g}"
-        hi_s = "inf" if hi is None else f"{hi:g}"
-        raise ValueError(f"{name}={value!r} is outside the admissible range {lo_s} {'<' if lo_open else '<='} {name} "
-                         f"{'<' if hi_open else '<='} {hi_s}")
-    return v
+    """Alias of :func:`capelastic.validation.check_range`."""
+    from ..validation import check_range
+
+    return check_range(name, value, lo, hi, lo_open=lo_open, hi_open=hi_open)

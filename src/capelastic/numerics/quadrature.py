@@ -47,6 +47,12 @@ LAYOUT = Layout("the profile quadrature (capelastic.numerics.quadrature)", [
 ])
 K_U0, K_U1, K_U2, K_U3, K_A, K_A1, K_TP = range(7)
 
+#: Panel kinds (see the module docstring).
+PLAIN, SIMPLE, CLUSTER, PLATEAU, TAIL = range(5)
+#: The record of a flat cluster extension beyond the last panel:
+#: ext = [active, c, sig, ell, v_edge, z_edge, slope, Mc].
+EXT_ACTIVE, EXT_C, EXT_SIG, EXT_ELL, EXT_V, EXT_Z, EXT_SLOPE, EXT_M = range(8)
+
 
 @nb.njit(cache=True, inline="always")
 def _k(kt, i, x, par):

@@ -154,8 +154,8 @@ class Profile(Result):
         d = self.data
         d["z0"] = d["z0"] - zs
         d["zlo"] = d["zlo"] - zs
-        d["ext_lo"][5] -= zs
-        d["ext_hi"][5] -= zs
+        d["ext_lo"][self._Q.EXT_Z] -= zs
+        d["ext_hi"][self._Q.EXT_Z] -= zs
         d["z_lo"] -= zs
         d["z_hi"] -= zs
 
@@ -266,10 +266,11 @@ class Profile(Result):
     def _window(self) -> float:
         # half-width beyond which the profile is within 1e-6 of its plateau(s)
         d = self.data
-        slopes = [abs(e[6]) for e in (d["ext_lo"], d["ext_hi"]) if e[0] > 0.5]
-        slopes += [abs(d["prm"][p, 2]) for p in np.nonzero(d["kinds"] == 4)[0]]  # plateau tails
-        edges = [abs(x) for x in (d["ext_lo"][5], d["ext_hi"][5]) if x != 0.0]
-        edges += [abs(d["z0"][p]) for p in np.nonzero(d["kinds"] == 4)[0]]
+        Q = self._Q
+        slopes = [abs(e[Q.EXT_SLOPE]) for e in (d["ext_lo"], d["ext_hi"]) if e[Q.EXT_ACTIVE] > 0.5]
+        slopes += [abs(d["prm"][p, 2]) for p in np.nonzero(d["kinds"] == Q.TAIL)[0]]  # plateau tails
+        edges = [abs(x) for x in (d["ext_lo"][Q.EXT_Z], d["ext_hi"][Q.EXT_Z]) if x != 0.0]
+        edges += [abs(d["z0"][p]) for p in np.nonzero(d["kinds"] == Q.TAIL)[0]]
         base = max(edges + [1.0])
         return base + 14 * max(slopes + [1.0])
 

@@ -122,8 +122,8 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
             d = min(c - qd[1], qd[2] - c)
             xi_t = min(xi - TAIL_XI, math.log(TAIL_FRACTION * d))
             edges = Q.panel_edges_cluster(xi_t, xi, vspan, PANEL_FIRST, PANEL_GROWTH)
-            out = [(3, [c, sig, ell, 0.0], e0, e1) for e0, e1 in zip(edges[:-1], edges[1:])]
-            out.insert(0, (4, [c, sig, slope, 0.0], 0.0, math.exp(edges[0])))
+            out = [(Q.PLATEAU, [c, sig, ell, 0.0], e0, e1) for e0, e1 in zip(edges[:-1], edges[1:])]
+            out.insert(0, (Q.TAIL, [c, sig, slope, 0.0], 0.0, math.exp(edges[0])))
             return out, np.zeros(8)
         v_edge = Q.cluster_v(c, sig, ell, h_edge, pbar, kt, par, qd)
         v0 = 0.5 * ell if ell > -math.inf else -math.inf
@@ -133,28 +133,28 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
         out = []
         for e0, e1 in zip(edges[:-1], edges[1:]):
             yg = Q._v_to_y(e1, ell)
-            out.append((2, [c, sig, ell, yg / math.sqrt(Mc)], e0, e1))
+            out.append((Q.CLUSTER, [c, sig, ell, yg / math.sqrt(Mc)], e0, e1))
         ext = np.array([1.0 if edges[0] > v0 else 0.0, c, sig, ell, edges[0], 0.0, slope, Mc])
         return out, ext
 
     # lower piece, sigma = +1: z increases with t in every panel
     if lo.kind == "simple":
         sm = math.sqrt(hm - a)
-        specs += [(1, [a, 1.0, 0.0, 0.0], 0.0, 0.5 * sm, 1), (1, [a, 1.0, 0.0, 0.0], 0.5 * sm, sm, 1)]
+        specs += [(Q.SIMPLE, [a, 1.0, 0.0, 0.0], 0.0, 0.5 * sm, 1), (Q.SIMPLE, [a, 1.0, 0.0, 0.0], 0.5 * sm, sm, 1)]
     else:
         ha = a + theta * (hm - a)
         cp, ext_lo = cluster_panels(a, 1.0, lo.ell, ha)
         specs += [(kd, prm, t0, t1, 1) for kd, prm, t0, t1 in cp]
         hq = 0.5 * (ha + hm)
-        specs += [(0, [0.0] * 4, ha, hq, 1), (0, [0.0] * 4, hq, hm, 1)]
+        specs += [(Q.PLAIN, [0.0] * 4, ha, hq, 1), (Q.PLAIN, [0.0] * 4, hq, hm, 1)]
     # upper piece, sigma = -1: ordered by increasing h, z decreases with t in s- and v-panels
     if hi.kind == "simple":
         sm = math.sqrt(b - hm)
-        specs += [(1, [b, -1.0, 0.0, 0.0], 0.5 * sm, sm, -1), (1, [b, -1.0, 0.0, 0.0], 0.0, 0.5 * sm, -1)]
+        specs += [(Q.SIMPLE, [b, -1.0, 0.0, 0.0], 0.5 * sm, sm, -1), (Q.SIMPLE, [b, -1.0, 0.0, 0.0], 0.0, 0.5 * sm, -1)]
     else:
         hb = b - theta * (b - hm)
         hq = 0.5 * (hm + hb)
-        specs += [(0, [0.0] * 4, hm, hq, 1), (0, [0.0] * 4, hq, hb, 1)]
+        specs += [(Q.PLAIN, [0.0] * 4, hm, hq, 1), (Q.PLAIN, [0.0] * 4, hq, hb, 1)]
         cp, ext_hi = cluster_panels(b, -1.0, hi.ell, hb)
         specs += [(kd, prm, t0, t1, -1) for kd, prm, t0, t1 in reversed(cp)]
 
@@ -172,17 +172,17 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
             "(h'^2 < 0 or an overhang, D <= 0)"
         )
     if lo.kind == "cluster":
-        ext_lo[5] = z0[0]
+        ext_lo[Q.EXT_Z] = z0[0]
     if hi.kind == "cluster":
-        ext_hi[5] = zrun
+        ext_hi[Q.EXT_Z] = zrun
     # z at the two ends of the branch (turning points; +-inf at double roots)
     z_lo = _end_z(lo, ext_lo, 0.0, -1)
     z_hi = _end_z(hi, ext_hi, zrun, 1)
     # volume of the flat extensions (h = c there to O(e^-40)); infinite at double roots
-    if ext_lo[0] > 0.5:
-        Vrun += ext_lo[1] ** 2 * (ext_lo[5] - z_lo)
-    if ext_hi[0] > 0.5:
-        Vrun += ext_hi[1] ** 2 * (z_hi - ext_hi[5])
+    if ext_lo[Q.EXT_ACTIVE] > 0.5:
+        Vrun += ext_lo[Q.EXT_C] ** 2 * (ext_lo[Q.EXT_Z] - z_lo)
+    if ext_hi[Q.EXT_ACTIVE] > 0.5:
+        Vrun += ext_hi[Q.EXT_C] ** 2 * (z_hi - ext_hi[Q.EXT_Z])
     return dict(kinds=kinds, prm=prm, tt=tt, z0=z0, zlo=zlo, V0=V0, hend=hend, ch=ch, cz=cz, cZ=cZ, cV=cV,
                 ext_lo=ext_lo, ext_hi=ext_hi, z_lo=z_lo, z_hi=z_hi, V_total=Vrun, h_m=hm, n=n,
                 n_gauss=n_gauss, qd=qd, error_estimate=err, pbar=float(pbar), Tbar=float(Tbar),
@@ -194,10 +194,10 @@ def _end_z(end: End, ext, z_panel_end, side):
         return z_panel_end
     if end.ell == -math.inf:
         return side * math.inf  # a plateau: the rising branch starts at -inf, ends at +inf
-    if ext[0] < 0.5:  # panels reach the turning point
+    if ext[Q.EXT_ACTIVE] < 0.5:  # panels reach the turning point
         return z_panel_end
     v0 = 0.5 * end.ell
-    return ext[5] + ext[6] * (v0 - ext[4])
+    return ext[Q.EXT_Z] + ext[Q.EXT_SLOPE] * (v0 - ext[Q.EXT_V])
 
 
 # ------------------------------------------------------------------------------ public solvers
