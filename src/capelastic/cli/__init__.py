@@ -105,7 +105,33 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
+        _check_paths(args)
         return int(args._run(args) or 0)
-    except (CapelasticError, ValueError) as exc:
+    except (CapelasticError, ValueError, OSError) as exc:
+        # bad input, a solver's failure or a file that cannot be written: one line on stderr and,
+        # with --json, one JSON error object on stdout (never a traceback)
+        kind = type(exc).__name__
         sys.stderr.write(f"capelastic {args.command}: error: {exc}\n")
+        if getattr(args, "json", False):
+            err = {"error": kind, "message": str(exc), "command": args.command}
+            diag = getattr(exc, "diagnostics", None)
+            if diag:
+                err["diagnostics"] = {k: v for k, v in diag.items() if isinstance(v, (int, float, str))}
+            sys.stdout.write(json.dumps(err) + "\n")
         return 2
+
+
+def _check_paths(args) -> None:
+    """Output files must go to an existing, writable directory: say so before computing anything."""
+    import os
+    from pathlib import Path
+
+    for name in ("output", "plot"):
+        path = getattr(args, name, None)
+        if not path:
+            continue
+        d = Path(path).expanduser().parent
+        if not d.is_dir():
+            raise FileNotFoundError(f"--{name} {path}: directory {d} does not exist")
+        if not os.access(d, os.W_OK):
+            raise PermissionError(f"--{name} {path}: directory {d} is not writable")

@@ -148,8 +148,21 @@ def _write_point(f: h5py.File, index: int, res, err, seconds: float):
     if err is not None:
         g.attrs["error"] = err
     g.attrs["seconds"] = seconds
+    g.attrs["sha256"] = _point_digest(res, err)
     # Written last: a group without it (process killed mid-write) is discarded on resume.
     g.attrs["complete"] = True
+
+
+def _point_digest(res, err) -> str:
+    """SHA-256 of a point's results (names, dtypes, shapes, bytes) and error message."""
+    import hashlib
+
+    h = hashlib.sha256()
+    for k in sorted(res or {}):
+        a = np.ascontiguousarray(np.asarray(res[k]))
+        h.update(k.encode() + a.dtype.str.encode() + str(a.shape).encode() + a.tobytes())
+    h.update(("" if err is None else err).encode())
+    return h.hexdigest()
 
 
 def _read_table(f, path):
@@ -184,7 +197,16 @@ def _read_file(f, path) -> SweepResult:
         if not 0 <= i < n:
             raise CheckpointError(f"{path}: point {key} outside the table of {n} points")
         errors[i] = str(g.attrs["error"]) if "error" in g.attrs else None
-        results[i] = None if errors[i] is not None else {k: np.asarray(ds[()]) for k, ds in g.items()}
+        try:
+            res = None if errors[i] is not None else {k: np.asarray(ds[()]) for k, ds in g.items()}
+        except OSError as exc:
+            raise CheckpointError(f"{path}: point {key} is unreadable ({exc})") from None
+        sha = g.attrs.get("sha256")
+        sha = sha.decode() if isinstance(sha, bytes) else sha
+        if sha != _point_digest(res, errors[i]):
+            raise CheckpointError(f"{path}: point {key} fails its SHA-256 check (corrupt or edited); delete the group "
+                                  f"points/{key} to recompute it")
+        results[i] = res
         seconds[i] = float(g.attrs.get("seconds", np.nan))
     return SweepResult(function=str(f.attrs["function"]), names=names, points=points, results=results,
                        errors=errors, seconds=seconds)

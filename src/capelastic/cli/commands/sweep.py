@@ -117,4 +117,7 @@ def run(args):
     lines.append(f"{int(res.done.sum())}/{len(res)} points done, {int(res.failed.sum())} failed"
                  + (f"; written to {args.output}" if args.output else ""))
     emit(args, obj, "\n".join(lines))
-    return 0 if res.complete else 1
+    if not res.complete:
+        return 1
+    # every point failed: nothing was computed -- not a success
+    return 1 if len(res) and res.failed.all() else 0
