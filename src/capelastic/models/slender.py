@@ -403,7 +403,15 @@ class SlenderModel(Model):
         if self.material.domain_expr() is not None:
             for v in x.ravel():  # beyond locking the formulas are NaN or meaningless: refuse
                 self.check_radius(float(v))
-        return k(x, self.par)
+        elif not np.all(np.isfinite(x) & (x > 0)):
+            bad = x[~(np.isfinite(x) & (x > 0))].ravel()[0]
+            raise AdmissibilityError(f"h={float(bad)!r} must be a positive finite radius")
+        out = k(x, self.par)
+        if not np.all(np.isfinite(out)):
+            bad = np.asarray(x).ravel()[~np.isfinite(np.asarray(out).ravel())][0]
+            raise AdmissibilityError(f"{name}(h={float(bad)!r}) is not finite for {self.material!r} (W overflows or "
+                                     f"is undefined there)")
+        return out
 
     def uniform_pressure(self, hv):
         """P(h) of uniform cylinders (``eq_P``), array in, array out."""

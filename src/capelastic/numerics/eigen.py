@@ -144,8 +144,10 @@ def refine(A, B, omega, x=None, *, tol: float = 1e-14, maxit: int = 12, raise_on
     return None, None, maxit
 
 
-def continuation_path(qs, q_start: float, dq_max: float):
-    """Sorted parameters from ``min(q_start, qs[0])`` through every ``qs`` with steps <= dq_max."""
+def continuation_path(qs, q_start: float, dq_max: float, rel_max: float = 0.05):
+    """Sorted parameters from ``min(q_start, qs[0])`` through every ``qs``, with steps at most
+    ``max(dq_max, rel_max q)``: uniform steps at small q, geometric ones at large q (a branch at
+    q = 1e6 is reached in a few hundred steps, not 2e7)."""
     path = []
     last = min(q_start, qs[0])
     path.append(last)
@@ -154,11 +156,13 @@ def continuation_path(qs, q_start: float, dq_max: float):
             if x != last:
                 path.append(x)
             continue
-        k = int(math.ceil((x - last) / dq_max))
-        for j in range(1, k):
-            path.append(last + (x - last) * j / k)
-        path.append(x)
-        last = x
+        while last < x:
+            step = max(dq_max, rel_max * last)
+            nxt = min(x, last + step)
+            if x - nxt < 1e-12 * x:
+                nxt = x
+            path.append(nxt)
+            last = nxt
     return path
 
 
