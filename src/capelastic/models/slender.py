@@ -51,7 +51,7 @@ dz_, Oh_ = sp.symbols("dz Oh", positive=True)
 g_ = sp.Symbol("g", real=True)
 
 #: Bounds of the radius range explored by scans (outside: no thread of interest).
-H_MIN, H_MAX = 1e-6, 1e6
+H_MIN, H_MAX = 1e-6, 1e12
 
 
 class SlenderPhysics(Physics):

@@ -320,11 +320,19 @@ def profile(model: SlenderModel, pbar: float, Tbar: float, *, n: int = N_CHEB, n
     kt = profile_table(model)
     par = model.par
     lo, hi = model.scan_range()
-    grid = np.geomspace(lo, hi, 1201)
-    F1 = np.array([Q._F1(x, pbar, kt, par) for x in grid])
+    # the critical points of F are the uniform states of pressure pbar: one per monotone branch of
+    # P, the branches separated by the spinodal radii (exact roots, however close to a spinodal)
+    from .coexistence import critical_point, pressure_root, spinodal_radii
+
+    edges = [lo, hi]
+    if model.alpha > critical_point(model).alpha_c:
+        edges = [lo, *spinodal_radii(model), hi]
+    P = model.kernels("uniform").P
     crit = []
-    for i in np.nonzero(np.sign(F1[:-1]) * np.sign(F1[1:]) < 0)[0]:
-        crit.append(Q.root_F1(grid[i], grid[i + 1], pbar, kt, par))
+    for x0, x1 in zip(edges[:-1], edges[1:]):
+        d0, d1 = P(x0, par) - pbar, P(x1, par) - pbar
+        if d0 * d1 < 0:
+            crit.append(pressure_root(model, pbar, x0, x1))
     pts = [lo, *crit, hi]
     Fv = [Q._F(x, pbar, Tbar, kt, par) for x in pts]
     roots = []
