@@ -3,6 +3,7 @@
 
 import math
 
+import mpmath
 import numpy as np
 import pytest
 
@@ -93,3 +94,37 @@ def test_hypothesis_selected_state_exact_period_volume_and_conservation(la, Oh, 
     z = np.linspace(0, p.wavelength, 801)
     assert np.max(np.abs(p.T(z) / p.Tbar - 1)) < 1e-9
     assert np.max(np.abs(p.pbar_of(z) / p.pbar - 1)) < 1e-9
+
+
+@pytest.mark.parametrize("Oh", [0.075, 0.08, 0.1])
+def test_selected_state_near_the_regime_switch_has_its_period_and_volume(Oh):
+    """alpha = 10 around Oh = 0.08, where the regime used to switch to "coas" with a bead top: the
+    returned (pbar, Tbar) has, by a 40-digit quadrature between its turning points, the period
+    2 pi/q* and the cylinder's volume (an independent route: no panel, no cluster map)."""
+    s = ce.SlenderModel(ce.NeoHookean(), 10.0).selected_state(Oh)
+    assert s.error_estimate <= s.tolerance
+    mpmath.mp.dps = 40
+    a, p, T = mpmath.mpf(10), mpmath.mpf(s.pbar), mpmath.mpf(s.Tbar)
+    E = lambda h: (1 / (2 * h**2) + h**4) / a  # noqa: E731
+    F = lambda h: 2 * h - T + E(h) - p * h**2  # noqa: E731
+    r1 = mpmath.findroot(F, (mpmath.mpf(s.h_min) * (1 - mpmath.mpf("1e-3")), mpmath.mpf(s.h_min) * 1.02),
+                         solver="anderson")
+    r2 = mpmath.findroot(F, (mpmath.mpf(s.h_max) * mpmath.mpf("0.98"), mpmath.mpf(s.h_max) * (1 + mpmath.mpf("1e-3"))),
+                         solver="anderson")
+
+    def integrand(th, power):  # h = r1 + (r2 - r1) sin^2 th: both 1/sqrt singularities removed
+        x = r1 + (r2 - r1) * mpmath.sin(th) ** 2
+        Fx = F(x)
+        if Fx <= 0:
+            return mpmath.mpf(0)
+        dh = 2 * (r2 - r1) * mpmath.sin(th) * mpmath.cos(th)
+        return dh * (2 * x - Fx) / mpmath.sqrt(Fx * (4 * x - Fx)) * x**power
+
+    nodes = [0, mpmath.mpf("1e-3"), mpmath.mpf("0.05"), mpmath.pi / 4, mpmath.pi / 2]
+    L = 2 * mpmath.quad(lambda t: integrand(t, 0), nodes)
+    V = 2 * mpmath.quad(lambda t: integrand(t, 2), nodes)
+    assert float(r1) == pytest.approx(s.h_min, rel=1e-12) and float(r2) == pytest.approx(s.h_max, rel=1e-12)
+    # conditioning: dL/dTbar ~ 1/eps (eps = e^log_eps): double-precision Tbar moves L by ~ 1e-16/eps
+    tol = 1e-12 + 10 * 2.2e-16 / math.exp(s.log_eps)
+    assert float(L) / s.wavelength - 1 == pytest.approx(0, abs=tol)
+    assert float(V) / s.wavelength - 1 == pytest.approx(0, abs=tol)
