@@ -171,7 +171,11 @@ class TotalEnergy(Energy):
 
     @property
     def cache_key(self) -> str:
-        return hashlib.sha256("+".join(t.cache_key for t in self.terms).encode()).hexdigest()[:16]
+        parts = tuple(t.cache_key for t in self.terms)
+        k = _KEYS.get(parts)
+        if k is None:
+            k = _KEYS[parts] = hashlib.sha256("+".join(parts).encode()).hexdigest()[:16]
+        return k
 
     @property
     def elastic(self) -> ElasticEnergy:

@@ -128,7 +128,10 @@ class Model:
     @property
     def structure_key(self) -> tuple:
         """Identity of the model's equations without parameter values (shared kernels)."""
-        return (type(self).__name__, self.energy.cache_key)
+        k = self.__dict__.get("_structure_key")
+        if k is None:
+            k = self.__dict__["_structure_key"] = (type(self).__name__, self.energy.cache_key)
+        return k
 
     @property
     def key(self) -> tuple:

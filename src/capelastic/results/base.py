@@ -49,9 +49,17 @@ def cached_provenance() -> dict:
     are created many times inside searches); the creation time is current."""
     import datetime as _dt
 
+    import time as _time
+
     if not _PROV_STATIC:
         _PROV_STATIC.update(_provenance())
-    return {**_PROV_STATIC, "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")}
+    sec = int(_time.time())
+    if _PROV_STATIC.get("_sec") != sec:  # the ISO string changes once a second: format it then
+        _PROV_STATIC["_sec"] = sec
+        _PROV_STATIC["_iso"] = _dt.datetime.fromtimestamp(sec, _dt.timezone.utc).isoformat(timespec="seconds")
+    out = {k: v for k, v in _PROV_STATIC.items() if not k.startswith("_")}
+    out["created"] = _PROV_STATIC["_iso"]
+    return out
 
 
 @attrs.define(eq=False, kw_only=True)

@@ -81,16 +81,18 @@ def _maxwell(h2, fctx, ictx):
 
 @nb.njit(cache=True)
 def _coexistence(kt, par, lo, hi, hs1, hs2, g_addr):
-    """(status, h1, h2, G residual): status 0 ok, 1 no cylinder branch, 2 not bracketed, 3 failed."""
+    """(status, h1, h2, [P(h1), P(h2), T_u(h1), T_u(h2)]): status 0 ok, 1 no cylinder branch, 2 not
+    bracketed, 3 failed."""
+    nan4 = np.full(4, math.nan)
     dummy_f = np.zeros(1)
     dummy_i = np.zeros(1, dtype=np.int64)
     kP = kt[K_P]
     Ps1 = call_scalar(kP, hs1, par.ctypes)
     if not call_scalar(kP, hi, par.ctypes) > Ps1:
-        return 1, math.nan, math.nan, math.nan
+        return 1, math.nan, math.nan, nan4
     hB, _, _, st = brent(0, kP, Ps1, hs2, hi, par, dummy_f, dummy_i, _XTOL, _RTOL, _MAXITER)
     if st != STATUS_OK:
-        return 3, math.nan, math.nan, math.nan
+        return 3, math.nan, math.nan, nan4
     fctx = np.empty(par.size + 2)
     fctx[0] = lo
     fctx[1] = hs1
@@ -98,9 +100,13 @@ def _coexistence(kt, par, lo, hi, hs1, hs2, g_addr):
     ictx = np.array([kP, kt[K_TU], par.size], dtype=np.int64)
     h2, g, _, st = brent(1, g_addr, 0.0, hs2, hB, par, fctx, ictx, _XTOL, _RTOL, _MAXITER)
     if st != STATUS_OK:
-        return 2 if st == 1 else 3, math.nan, math.nan, math.nan
+        return 2 if st == 1 else 3, math.nan, math.nan, nan4
     h1 = _h1_of(h2, kP, par, lo, hs1, dummy_f, dummy_i)
-    return 0, h1, h2, g
+    kT = kt[K_TU]
+    pp = par.ctypes
+    res = np.array([call_scalar(kP, h1, pp), call_scalar(kP, h2, pp), call_scalar(kT, h1, pp),
+                    call_scalar(kT, h2, pp)])
+    return 0, h1, h2, res
 
 
 @nb.njit(cache=True)
@@ -205,12 +211,11 @@ def _spinodal(model):
             f"alpha={alpha!r} is below the critical point: coexistence needs alpha > alpha_c = {cp.alpha_c:.12g} "
             f"for {model.material!r}")
     lo, hi = model.scan_range()
-    k = model.kernels("uniform")
-    if not (k.alpha_s(lo, model.par) > alpha and k.alpha_s(hi, model.par) > alpha):
+    x1, x2, s1, s2 = _spinodal_radii(_table(model), model.par, alpha, lo, cp.h_c, hi)
+    if s1 == 1 or s2 == 1:  # alpha_s(edge) <= alpha: the interval reaches an edge of the radii
         raise NoSolutionError(
             f"alpha={alpha!r}: the spinodal interval of {model.material!r} reaches the edge of the admissible radii "
             f"({lo:.3g}, {hi:.3g}); no coexistence inside the material's domain")
-    x1, x2, s1, s2 = _spinodal_radii(_table(model), model.par, alpha, lo, cp.h_c, hi)
     if s1 != STATUS_OK or s2 != STATUS_OK:
         raise ConvergenceError(f"alpha={alpha!r}: spinodal radii not found (status {s1}, {s2})", {})
     return float(x1), float(x2)
@@ -231,7 +236,7 @@ def coexistence(model) -> CoexistenceResult:
 def _coexistence_of(model) -> CoexistenceResult:
     hs1, hs2 = spinodal_radii(model)
     lo, hi = model.scan_range()
-    st, h1, h2, g = _coexistence(_table(model), model.par, lo, hi, hs1, hs2, _maxwell.address)
+    st, h1, h2, res = _coexistence(_table(model), model.par, lo, hi, hs1, hs2, _maxwell.address)
     if st == 1:
         raise NoSolutionError(f"alpha={model.alpha!r}: no cylinder branch with the thread's pressure inside h < {hi:.3g}")
     if st == 2:
@@ -242,12 +247,11 @@ def _coexistence_of(model) -> CoexistenceResult:
             "difference (~1e-8 alpha_c) if it is that small")
     if st != 0:
         raise ConvergenceError(f"alpha={model.alpha!r}: the coexistence roots did not converge", {"status": st})
-    k, par = model.kernels("uniform"), model.par
-    P1, P2, T1, T2 = k.P(h1, par), k.P(h2, par), k.Tu(h1, par), k.Tu(h2, par)
+    P1, P2, T1, T2 = res
     # residual check of the returned pair, against the size of the terms that cancel in P and T_u
     if not (abs(P1 - P2) <= 1e-10 * (1.0 / h1 + abs(P1)) and abs(T1 - T2) <= 1e-10 * (h2 + abs(T1))):
         raise ConvergenceError(f"alpha={model.alpha!r}: the COAS pair fails its residual check "
                                f"(P1 - P2 = {P1 - P2:.3g}, T1 - T2 = {T1 - T2:.3g})",
-                               {"h1": h1, "h2": h2, "G": g})
+                               {"h1": h1, "h2": h2})
     return CoexistenceResult(h1=float(h1), h2=float(h2), pbar=float(P1), Tbar=float(T1), alpha=model.alpha,
                              material=model.material, spinodal=(hs1, hs2))
