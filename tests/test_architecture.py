@@ -175,6 +175,24 @@ def test_solvers_leave_the_model_unchanged():
     m.growth_rate(np.array([0.1, 0.2]), 1.0)
     m.selected_state(1.0)
     after = vars(m)
-    assert set(after) - set(before) <= {"_key"}  # the model's own identity, computed lazily by itself
+    # the model's own identities, computed lazily by itself (Model.key, Model.structure_key)
+    assert set(after) - set(before) <= {"_key", "_structure_key"}
+    assert all(after[k] is before[k] for k in before)
+    assert np.array_equal(m.par, par)
+
+
+def test_full_model_solvers_leave_the_model_unchanged():
+    """The same for the full axisymmetric model's stability and equilibrium solvers."""
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 20.0)
+    before = dict(vars(m))
+    par = m.par.copy()
+    m.growth_rate(0.3, 1.0)
+    m.periodic_state(18.7635503798, n=6, N=32, tol=1e-5)
+    after = vars(m)
+    # besides the identities, the model's own lazily derived physics (functools.cached_property)
+    import functools
+
+    own = {k for c in type(m).__mro__ for k, v in vars(c).items() if isinstance(v, functools.cached_property)}
+    assert set(after) - set(before) <= {"_key", "_structure_key"} | own
     assert all(after[k] is before[k] for k in before)
     assert np.array_equal(m.par, par)

@@ -29,6 +29,7 @@ __all__ = ["growth_rate", "spectrum", "eigenmode", "fastest_mode", "marginal_alp
 #: Fewest collocation points accepted (the parity grid needs a few interior points).
 N_MIN = 4
 _PENCILS = Memo(8)  # bounded: a sweep over Oh must not keep every pencil
+_CUTOFFS = Memo(256)
 
 
 def onset(model) -> float:
@@ -216,7 +217,8 @@ def cutoff(model, *, n: int = 24) -> float:
     if model.alpha <= onset(model):
         return 0.0
     f = lambda x: 1.0 / marginal_alpha(model, x, n=n) - 1.0 / model.alpha  # noqa: E731
-    return brentq(f, 1e-6, 1 - 1e-12, xtol=1e-14, rtol=1e-15)
+    # memoised per model identity: every full equilibrium checks its period against 2 pi / q_m
+    return _CUTOFFS.get((model.key, int(n)), lambda: brentq(f, 1e-6, 1 - 1e-12, xtol=1e-14, rtol=1e-15))
 
 
 @blas1

@@ -1,0 +1,540 @@
+r"""The discrete periodic half cell of the full axisymmetric model: energy, residual, Jacobian, mass.
+
+Continuous problem
+------------------
+Energy per :math:`2\pi` and unit :math:`\mu h_0^3` of the half cell :math:`0 \le Z \le L/2` (paper
+``eq:energy`` without the slender approximation):
+
+.. math::
+    \Pi[r, z, p] = \int_0^{L/2}\!\!\int_0^1 [W(\mathbf F) - p(J - 1)]\,R\,\mathrm dR\,\mathrm dZ
+                 + \alpha\gamma\int_0^{L/2} r\sqrt{r_Z^2 + z_Z^2}\,\Big|_{R=1}\mathrm dZ .
+
+Its stationarity gives the static ``equ1`` (:math:`\mathrm{Div}(\mathbf P - p\,\mathrm{cof}\,\mathbf F) = 0`),
+``incompr`` (:math:`J = 1`) and the traction condition ``stress_bc`` on R = 1 as the natural boundary
+condition of the surface term (no boundary rows).  The material enters only through the compiled
+constitutive kernel of :meth:`capelastic.AxisymmetricModel.constitutive` (``W``, :math:`P = \partial W/\partial F`,
+:math:`\partial P/\partial F`, derived by sympy from ``W(I1, I2)``).
+
+Unknowns (:mod:`capelastic.models.axisymmetric_grid`): :math:`b = (r/R)^2/2` (cosine series in s),
+:math:`w = z - Z` (sine series: :math:`z(R, 0) = 0`, :math:`z(R, L/2) = L/2`, :math:`r_Z = 0` on both
+mirror planes by construction) and :math:`p`, a cosine series truncated at ``N - p_cut``
+(``p_cut = 2``: :math:`P_N - P_{N-2}` in s as in R; without the truncation a near-null
+high-frequency pressure mode appeared at some N -- measured at N = 48, alpha = 50: smallest
+singular value 20x below its neighbours, T-spread 1e-4 instead of 1e-7).
+
+Why :math:`q = r^2/2 = t b`: the constraint is then *bilinear*,
+:math:`J = 2(q_t z_s - q_s z_t)/\mathcal Z'(s)`, a polynomial of degree ``2n - 3`` in t, imposed at
+the Gauss(n-1) points (exactly) and weakly in s.  The constant pressure mode gives, through the
+skew-symmetry of the discrete s-derivative, *exactly* :math:`\int_0^\pi 2 q z_s|_{t=1}\,\mathrm ds = L/2`:
+the volume per period is L to rounding, for any map.
+
+Discrete energy (Galerkin with numerical integration)
+-----------------------------------------------------
+.. math::
+    \Pi_h = \sum_k \omega_k\mathcal Z'_k\Big[\sum_e \tfrac{w_e}{2} W(\mathbf F_{ek})
+            - \sum_g \tfrac{w_g}{2} p_{gk}(J_{gk} - 1)\Big]
+            + \alpha\gamma\sum_k \omega_k\sqrt{q_s^2 + 2 q z_s^2}\,\Big|_{t=1,\,s_k}.
+
+The residual is its exact gradient, the Jacobian its exact Hessian (a symmetric saddle-point
+matrix; the pressure rows are divided by their weights so that they read ``J - 1``).  Both are
+assembled from linear operators onto five primitives at the quadrature points,
+:math:`(b, b_t, b_s, z_t, z_s)`, and the pointwise kinematics
+
+.. math:: r_R = \frac{2 q_t}{a},\quad r_Z = \frac{\sqrt t\,b_s}{a\mathcal Z'},\quad z_R = 2\sqrt t\,z_t,\quad
+          z_Z = \frac{z_s}{\mathcal Z'},\quad \frac rR = a = \sqrt{2b},
+
+with their first and second derivatives (:func:`kinematics`).
+
+For the dynamics
+----------------
+:meth:`AxisymmetricCell.residual` is the force vector (elastic + pressure + capillary);
+:meth:`AxisymmetricCell.mass_matrix` the kinetic-energy metric :math:`\int(\delta r^2 + \delta z^2)R\,\mathrm dR\,\mathrm dZ`
+in the same unknowns.  The formulation is Lagrangian: the free surface is material and ``kin_bc``
+holds identically.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..numerics.fourier import MirrorGrid
+from .axisymmetric_grid import AxialMap, RadialBasis
+
+__all__ = ["AxisymmetricCell", "kinematics", "jacobian_det", "surface_density", "surface_coefficient"]
+
+PRIMS = ("b", "bt", "bs", "zt", "zs")
+
+
+def kinematics(b, bt, bs, zt, zs, t, Zp, order: int = 2):
+    r"""Deformation gradient :math:`(r_R, r_Z, z_R, z_Z, r/R)` and its derivatives with respect to
+    the primitives ``(b, bt, bs, zt, zs)``.
+
+    Parameters
+    ----------
+    b, bt, bs, zt, zs : ndarray (same shape)
+    t, Zp : ndarray, broadcastable
+        :math:`t = R^2` and the map metric :math:`\mathcal Z'(s)` at the points.
+    order : int
+        0: F only; 1: and dF (5, 5, ...); 2: and d2F, a dict ``{(i, u, v): array}`` of the nonzero
+        second derivatives (u <= v).
+
+    Raises
+    ------
+    FloatingPointError
+        If ``b <= 0`` somewhere (the hoop stretch :math:`\sqrt{2b}` is not real).
+    """
+    if np.any(b <= 0):
+        raise FloatingPointError("hoop stretch r/R = sqrt(2b) not real: b <= 0 at some point")
+    a = np.sqrt(2 * b)
+    ia = 1.0 / a
+    sq = np.sqrt(t)
+    iZ = 1.0 / Zp
+    qt = b + t * bt
+    shape = np.broadcast(b, t, Zp).shape
+    F = np.empty((5,) + shape)
+    F[0] = 2 * qt * ia
+    F[1] = sq * bs * ia * iZ
+    F[2] = 2 * sq * zt
+    F[3] = zs * iZ
+    F[4] = a
+    if order == 0:
+        return F
+    ia3 = ia**3
+    dF = np.zeros((5, 5) + shape)
+    dF[0, 0] = 2 * ia - 2 * qt * ia3
+    dF[0, 1] = 2 * t * ia
+    dF[1, 0] = -sq * bs * ia3 * iZ
+    dF[1, 2] = sq * ia * iZ
+    dF[2, 3] = 2 * sq
+    dF[3, 4] = iZ
+    dF[4, 0] = ia
+    if order == 1:
+        return F, dF
+    ia5 = ia3 * ia * ia
+    d2F = {
+        (0, 0, 0): -4 * ia3 + 6 * qt * ia5,
+        (0, 0, 1): -2 * t * ia3,
+        (1, 0, 0): 3 * sq * bs * ia5 * iZ,
+        (1, 0, 2): -sq * ia3 * iZ,
+        (4, 0, 0): -ia3,
+    }
+    return F, dF, d2F
+
+
+def jacobian_det(b, bt, bs, zt, zs, t, Zp):
+    r""":math:`J = 2(q_t z_s - t\,b_s z_t)/\mathcal Z'` and its first derivatives (5, ...)."""
+    iZ = 1.0 / Zp
+    qt = b + t * bt
+    J = 2 * (qt * zs - t * bs * zt) * iZ
+    dJ = np.stack(np.broadcast_arrays(2 * zs * iZ, 2 * t * zs * iZ, -2 * t * zt * iZ, -2 * t * bs * iZ, 2 * qt * iZ))
+    return J, dJ
+
+
+def surface_density(b, bs, zs, coef):
+    r"""Surface energy per ds at t = 1, :math:`c\sqrt{b_s^2 + 2 b z_s^2}` (:math:`= c\,r\,|\partial_s\mathbf x|`),
+    its gradient and Hessian with respect to (b, bs, zs)."""
+    S = np.sqrt(bs * bs + 2 * b * zs * zs)
+    g = np.stack([zs * zs, bs, 2 * b * zs])
+    phi = coef * S
+    grad = coef * g / S
+    H = -coef * g[:, None] * g[None, :] / S**3
+    H[0, 2] += 2 * coef * zs / S
+    H[2, 0] += 2 * coef * zs / S
+    H[1, 1] += coef / S
+    H[2, 2] += 2 * coef * b / S
+    return phi, grad, H
+
+
+def surface_coefficient(model) -> float:
+    r"""The capillary coefficient :math:`\alpha\gamma` of the full model (units :math:`\mu h_0`).
+
+    The full model needs a surface energy per unit current area that is a constant (a
+    :class:`capelastic.SurfaceEnergy` of any ``gamma``) and no terms beyond surface + elastic:
+    a ValueError names what is not supported."""
+    import sympy as sp
+
+    from ..energies import ElasticEnergy, SurfaceEnergy
+
+    terms = model.energy.terms
+    extra = [type(t).__name__ for t in terms if not isinstance(t, (SurfaceEnergy, ElasticEnergy))]
+    if extra:
+        raise ValueError(f"the full axisymmetric equilibrium supports SurfaceEnergy + ElasticEnergy; "
+                         f"the energy also has {extra}")
+    surf = model.energy.surface
+    g = sp.sympify(surf.area_density(**{k: sp.Float(v) for k, v in surf.parameters.items()}))
+    if g.free_symbols or not g.is_number:
+        raise ValueError(f"{type(surf).__name__}: the full axisymmetric model needs a constant surface energy per "
+                         f"unit area, got {g}")
+    return float(model.alpha) * float(g)
+
+
+class AxisymmetricCell:
+    r"""The discrete half cell of period L (see the module docstring).
+
+    Parameters
+    ----------
+    model : AxisymmetricModel
+        Material, energy and alpha (finite); the constitutive kernel is the model's.
+    amap : AxialMap
+        Axial map (period ``amap.L``).
+    n : int
+        Radial nodes (``z`` has n, ``b`` and ``p`` have n - 1).
+    N : int
+        Axial nodes 0..N of the :class:`~capelastic.numerics.fourier.MirrorGrid`.
+    p_cut : int
+        Top axial cosine modes without a pressure partner (2 on the target grid; 0 on coarse
+        levels, where the pressure is only a starting value).
+
+    Notes
+    -----
+    Unknown vector ``x = [b.ravel(), w.ravel(), p.ravel()]``, ``b`` of shape (n-1, N+1) (radial
+    node, s node), ``w`` (n, N) (s nodes 1..N), ``p`` (n-1, N+1-p_cut) (radial node, cosine mode).
+    """
+
+    def __init__(self, model, amap: AxialMap, n: int, N: int, p_cut: int = 2):
+        import math
+
+        if not math.isfinite(model.alpha):
+            raise ValueError(f"alpha={model.alpha!r}: the full equilibrium needs a finite alpha (an elastic solid)")
+        self.model = model
+        self.coef = surface_coefficient(model)
+        self.alpha = float(model.alpha)
+        self.map = amap
+        self.L = amap.L
+        self.grid = g = MirrorGrid(N)
+        self.radial = rb = RadialBasis(n)
+        N1 = g.N + 1
+        self.p_cut = int(p_cut)
+        self.Np = N1 - self.p_cut
+        if self.Np < 1:
+            raise ValueError(f"p_cut={p_cut!r} leaves no pressure modes at N={g.N}")
+        self.Cp = np.cos(np.outer(g.s, np.arange(self.Np)))  # nodal values of the pressure modes
+        self.shapes = {"b": (rb.size("b"), N1), "w": (rb.size("z"), g.N), "p": (rb.size("p"), self.Np)}
+        self.sizes = {k: v[0] * v[1] for k, v in self.shapes.items()}
+        self.offsets = {}
+        o = 0
+        for k in ("b", "w", "p"):
+            self.offsets[k] = o
+            o += self.sizes[k]
+        self.n_dof = o
+        self.S = {"Ie": g.Ie, "De": g.De, "Eo": g.Eo, "Do": g.Do, "Pc": self.Cp}
+        # primitive -> (field, radial op kind, s-op)
+        self.prim_ops = {"b": ("b", 0, "Ie"), "bt": ("b", 1, "Ie"), "bs": ("b", 0, "De"),
+                         "zt": ("w", 1, "Eo"), "zs": ("w", 0, "Do")}
+        self.t_pts = {"e": rb.t_e, "p": rb.t_p, "s": np.array([1.0])}
+        _, self.dZk, self.map_normalisation = amap.nodes(g)
+        # The discrete map: the cosine interpolant of the nodal metric (a_0 = L/(2 pi) exactly by
+        # the normalisation) and its integral.  Off-node evaluations (sections, transfers, plots) use
+        # it rather than the exact series, whose derivative at the mirror planes loses ~n^2 eps
+        # (measured: 1e-9 in K at the neck plane at alpha = 100)
+        self.dZ_cos = g.cos_coefficients(self.dZk)
+        self.Zk = self.Z_of_s(g.s)
+        ws = g.weights[None, :]
+        self.weights = {"e": (rb.w_e / 2)[:, None] * ws * self.dZk, "p": (rb.w_p / 2)[:, None] * ws * self.dZk,
+                        "s": ws}
+        self.Ap = rb.ops[("p", "p")][0]
+        # positive row weights of the constraint (the volume weight of each radial pressure
+        # function, the same for every axial mode): the rows then read ~ (a mode of) J - 1
+        self.p_row_weight = np.tile((self.Ap.T @ self.weights["p"]).sum(axis=1, keepdims=True) / np.pi, (1, self.Np))
+        self._lumped = None
+
+    def __repr__(self):
+        return (f"AxisymmetricCell(L={self.L:.10g}, alpha={self.alpha:g}, n={self.radial.n}, N={self.grid.N}, "
+                f"p_cut={self.p_cut})")
+
+    # ------------------------------------------------------------------ the discrete map
+    def Z_of_s(self, s):
+        r"""Reference coordinate of the discrete map, :math:`a_0 s + \sum_m a_m\sin(ms)/m`."""
+        a = self.dZ_cos
+        m = np.arange(1, len(a))
+        return a[0] * np.asarray(s, dtype=float) + MirrorGrid.eval_sin(a[1:] / m, s)
+
+    def dZ_of_s(self, s):
+        """Metric of the discrete map (the cosine interpolant of the nodal metric)."""
+        return MirrorGrid.eval_cos(self.dZ_cos, s)
+
+    def s_of_Z(self, Z, tol: float = 1e-15):
+        """Inverse of the discrete map on the half cell (Newton from the nodal interpolant)."""
+        Z = np.clip(np.asarray(Z, dtype=float), 0.0, self.L / 2)
+        s = np.interp(Z, np.append(self.Zk, self.L / 2), np.append(self.grid.s, np.pi))
+        for _ in range(50):
+            ds = (self.Z_of_s(s) - Z) / self.dZ_of_s(s)
+            s = np.clip(s - ds, 0.0, np.pi)
+            if np.max(np.abs(ds), initial=0.0) < tol:
+                break
+        return s
+
+    # ------------------------------------------------------------------ packing
+    def unpack(self, x) -> dict:
+        return {k: x[self.offsets[k]: self.offsets[k] + self.sizes[k]].reshape(self.shapes[k]) for k in ("b", "w", "p")}
+
+    def pack(self, b, w, p) -> np.ndarray:
+        return np.concatenate([np.asarray(b, float).ravel(), np.asarray(w, float).ravel(), np.asarray(p, float).ravel()])
+
+    def field_slices(self) -> dict:
+        return {k: slice(self.offsets[k], self.offsets[k] + self.sizes[k]) for k in ("b", "w", "p")}
+
+    # ------------------------------------------------------------------ primitives
+    def _rad(self, field: str, where: str, kind: int):
+        return self.radial.ops[("z" if field == "w" else field, where)][kind]
+
+    def primitives(self, fields: dict, where: str) -> dict:
+        """Primitive values (b, bt, bs, zt, zs) at the point set ``where`` ('e', 'p', 's')."""
+        out = {u: self._rad(f, where, kind) @ fields[f] @ self.S[sop].T for u, (f, kind, sop) in self.prim_ops.items()}
+        out["zs"] = out["zs"] + self.dZk
+        return out
+
+    # ------------------------------------------------------------------ local terms
+    def _local(self, x, order: int):
+        """Energy (order 0), or gradients (1) and Hessians (2) with respect to the primitives."""
+        fl = self.unpack(x)
+        res = {}
+        # elastic
+        u = self.primitives(fl, "e")
+        te = self.t_pts["e"][:, None]
+        kin = kinematics(u["b"], u["bt"], u["bs"], u["zt"], u["zs"], te, self.dZk, order=order)
+        F = kin if order == 0 else kin[0]
+        shp = F.shape[1:]
+        cw = self.weights["e"]
+        if order == 0:
+            _, _, W = self.model.constitutive(F.reshape(5, -1), energy=True)
+            res["E_el"] = float(np.sum(cw * W.reshape(shp)))
+        else:
+            P, dP = self.model.constitutive(F.reshape(5, -1))
+            P = P.reshape((5,) + shp)
+            dP = dP.reshape((5, 5) + shp)
+            dF = kin[1]
+            g = np.einsum("f...,fu...->u...", P, dF)
+            res["e"] = {"g": {v: cw * g[i] for i, v in enumerate(PRIMS)}}
+            if order >= 2:
+                H = np.einsum("fu...,fg...,gv...->uv...", dF, dP, dF)
+                for (i, uu, vv), val in kin[2].items():
+                    H[uu, vv] += P[i] * val
+                    if uu != vv:
+                        H[vv, uu] += P[i] * val
+                res["e"]["H"] = {(PRIMS[i], PRIMS[j]): cw * H[i, j] for i in range(5) for j in range(5)
+                                 if np.any(H[i, j])}
+        # pressure (Gauss points)
+        up = self.primitives(fl, "p")
+        tp = self.t_pts["p"][:, None]
+        J, dJ = jacobian_det(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], tp, self.dZk)
+        cp = self.weights["p"]
+        p = self.Ap @ fl["p"] @ self.Cp.T
+        res["J"] = J
+        if order == 0:
+            res["E_p"] = float(-np.sum(cp * p * (J - 1)))
+        else:
+            gp = {v: -cp * p * dJ[i] for i, v in enumerate(PRIMS)}
+            res["p"] = {"g": gp, "gp_raw": (self.Ap.T @ (cp * (J - 1)) @ self.Cp) / self.p_row_weight}
+            if order >= 2:
+                iZ = 1.0 / self.dZk
+                Hp = {("b", "zs"): -cp * p * 2 * iZ, ("bt", "zs"): -cp * p * 2 * tp * iZ,
+                      ("bs", "zt"): cp * p * 2 * tp * iZ}
+                for (k1, k2) in list(Hp):
+                    Hp[(k2, k1)] = Hp[(k1, k2)]
+                res["p"]["H"] = Hp
+                res["p"]["Hup"] = {v: -cp * dJ[i] for i, v in enumerate(PRIMS)}
+        # surface (t = 1)
+        us = self.primitives(fl, "s")
+        phi, gs, Hs = surface_density(us["b"], us["bs"], us["zs"], self.coef)
+        sw = self.weights["s"]
+        if order == 0:
+            res["E_s"] = float(np.sum(sw * phi))
+        else:
+            sp_ = ("b", "bs", "zs")
+            res["s"] = {"g": {v: sw * gs[i] for i, v in enumerate(sp_)}}
+            if order >= 2:
+                res["s"]["H"] = {(sp_[i], sp_[j]): sw * Hs[i, j] for i in range(3) for j in range(3)}
+        return res
+
+    # ------------------------------------------------------------------ energy, residual, Jacobian
+    def energy(self, x) -> float:
+        r"""Discrete Lagrangian :math:`\Pi_h` (energy with the pressure term), half cell, per 2 pi, units mu h0^3."""
+        r = self._local(x, 0)
+        return r["E_el"] + r["E_p"] + r["E_s"]
+
+    def energy_parts(self, x) -> dict:
+        r = self._local(x, 0)
+        return {"elastic": r["E_el"], "pressure": r["E_p"], "surface": r["E_s"]}
+
+    def _grad_fields(self, loc) -> dict:
+        out = {k: np.zeros(self.shapes[k]) for k in ("b", "w", "p")}
+        for where in ("e", "p", "s"):
+            for u, val in loc[where]["g"].items():
+                f, kind, sop = self.prim_ops[u]
+                out[f] += self._rad(f, where, kind).T @ val @ self.S[sop]
+        out["p"] = loc["p"]["gp_raw"]  # constraint rows: a weighted mean of J - 1
+        return out
+
+    def residual(self, x) -> np.ndarray:
+        r"""Residual :math:`[\partial\Pi_h/\partial b,\ \partial\Pi_h/\partial w,\ J - 1]`."""
+        g = self._grad_fields(self._local(x, 1))
+        return self.pack(g["b"], g["w"], g["p"])
+
+    def residual_and_jacobian(self, x):
+        """Residual and its exact Jacobian (dense: the Fourier derivative couples all nodes)."""
+        loc = self._local(x, 2)
+        g = self._grad_fields(loc)
+        return self.pack(g["b"], g["w"], g["p"]), self._assemble(loc)
+
+    def jacobian(self, x):
+        return self.residual_and_jacobian(x)[1]
+
+    # ------------------------------------------------------------------ assembly
+    def _blocks(self, loc):
+        """(field_u, A_u, S_u, field_v, A_v, S_v, h) for every Hessian term."""
+        for where in ("e", "p", "s"):
+            for (u, v), h in loc[where].get("H", {}).items():
+                fu, ku, su = self.prim_ops[u]
+                fv, kv, sv = self.prim_ops[v]
+                yield fu, self._rad(fu, where, ku), su, fv, self._rad(fv, where, kv), sv, h
+        Ap = self.Ap  # pressure coupling (symmetric; the p rows are rescaled afterwards)
+        for u, h in loc["p"].get("Hup", {}).items():
+            fu, ku, su = self.prim_ops[u]
+            A = self._rad(fu, "p", ku)
+            yield fu, A, su, "p", Ap, "Pc", h
+            yield "p", Ap, "Pc", fu, A, su, h
+
+    def _assemble(self, loc, scale_p_rows: bool = True) -> np.ndarray:
+        # group the terms by (fu, su, fv, sv) and sum their radial contractions
+        groups: dict = {}
+        for fu, Au, su, fv, Av, sv, h in self._blocks(loc):
+            # C[m, i, j] = sum_e Au[e, i] h[e, m] Av[e, j]
+            AA = (Au[:, :, None] * Av[:, None, :]).reshape(Au.shape[0], -1)
+            Cm = (h.T @ AA).reshape(h.shape[1], Au.shape[1], Av.shape[1])
+            key = (fu, su, fv, sv)
+            groups[key] = groups[key] + Cm if key in groups else Cm
+        Jm = np.zeros((self.n_dof, self.n_dof))
+        for (fu, su, fv, sv), Cm in groups.items():
+            Su, Sv = self.S[su], self.S[sv]
+            nm, ni, nj = Cm.shape
+            if su in ("Ie", "Eo") and sv in ("Ie", "Eo"):
+                # two selections: blk[i, k, j, l] = [sel_u(k) == sel_v(l)] C[sel_u(k), i, j]
+                blk = np.zeros((ni, Su.shape[1], nj, Sv.shape[1]))
+                mk = np.argmax(Su, axis=0)
+                ml = np.argmax(Sv, axis=0)
+                for kk, m in enumerate(mk):
+                    ll = np.nonzero(ml == m)[0]
+                    if ll.size:
+                        blk[:, kk, :, ll[0]] = Cm[m]
+            else:
+                # blk[i, k, j, l] = sum_m Su[m, k] Sv[m, l] C[m, i, j]
+                T = (Su[:, :, None] * Sv[:, None, :]).reshape(nm, -1)
+                blk = (T.T @ Cm.reshape(nm, -1)).reshape(Su.shape[1], Sv.shape[1], ni, nj).transpose(2, 0, 3, 1)
+            ou, ov = self.offsets[fu], self.offsets[fv]
+            Jm[ou:ou + self.sizes[fu], ov:ov + self.sizes[fv]] += blk.reshape(self.sizes[fu], self.sizes[fv])
+        if scale_p_rows:
+            sl = self.field_slices()["p"]
+            Jm[sl] *= (-1.0 / self.p_row_weight.ravel())[:, None]
+        return Jm
+
+    # ------------------------------------------------------------------ metrics
+    def mass_matrix(self, x=None) -> np.ndarray:
+        r"""Kinetic-energy metric :math:`\int(\delta r^2 + \delta z^2)R\,\mathrm dR\,\mathrm dZ` (half cell).
+
+        In the unknowns :math:`\delta r = R\,\delta b/a` with :math:`a = r/R` at ``x`` (``a = 1`` if
+        ``x`` is None); block diagonal in s, zero on the pressure (a constraint carries no inertia).
+        """
+        rb, g = self.radial, self.grid
+        Vb = self._rad("b", "e", 0)
+        Vz = self._rad("w", "e", 0)
+        sw = g.weights[None, :] * self.dZk
+        te = rb.t_e
+        inv_a2 = np.ones((len(te), g.N + 1)) if x is None else 1.0 / (2 * (Vb @ self.unpack(x)["b"]))
+        wb = (rb.w_e / 2 * te)[:, None] * inv_a2 * sw
+        Mb = np.einsum("ei,ek,ej->kij", Vb, wb, Vb)
+        wz = np.broadcast_to((rb.w_e / 2)[:, None] * sw, (len(te), g.N + 1))[:, 1:]
+        Mz = np.einsum("ei,ek,ej->kij", Vz, wz, Vz)
+        M = np.zeros((self.n_dof, self.n_dof))
+        for f, Mk in (("b", Mb), ("w", Mz)):
+            nt, ns = self.shapes[f]
+            o = self.offsets[f]
+            for k in range(ns):
+                idx = o + np.arange(nt) * ns + k
+                M[np.ix_(idx, idx)] = Mk[k]
+        return M
+
+    def sobolev_matrix(self, x=None) -> np.ndarray:
+        r"""Dirichlet-energy matrix of the displacement in the reference metric,
+        :math:`\int(|\nabla_X\delta r|^2 + |\nabla_X\delta z|^2)R\,\mathrm dR\,\mathrm dZ` (``a`` frozen);
+        ``M + l^2 K`` is an :math:`H^1` pseudo-time metric that damps grid-scale updates."""
+        te = self.radial.t_e[:, None]
+        cw = self.weights["e"]
+        Zs = self.dZk
+        inv_a2 = np.ones_like(cw) if x is None else 1.0 / (2 * (self._rad("b", "e", 0) @ self.unpack(x)["b"]))
+        wb = cw * te * inv_a2
+        H = {("bs", "bs"): wb / Zs**2, ("bt", "bt"): wb * 4 * te, ("zs", "zs"): cw / Zs**2, ("zt", "zt"): cw * 4 * te}
+        return self._assemble({"e": {"H": H}, "p": {}, "s": {}}, scale_p_rows=False)
+
+    def lumped_weights(self) -> np.ndarray:
+        """Positive weight per unknown (volume of its basis function; 1 for the pressure rows), to
+        turn the displacement rows of the residual into force densities."""
+        if self._lumped is None:
+            rb, g = self.radial, self.grid
+            sw = g.weights[None, :] * self.dZk
+            wb = self._rad("b", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)
+            wz = self._rad("w", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)[:, 1:]
+            self._lumped = self.pack(wb, wz, np.ones(self.shapes["p"]))
+        return self._lumped
+
+    def residual_norms(self, R) -> dict:
+        """Max-norms of the residual per block: force densities (rows / weights) and J - 1."""
+        lw = self.lumped_weights()
+        sl = self.field_slices()
+        out = {k: float(np.max(np.abs(R[sl[k]] / lw[sl[k]]))) for k in ("b", "w")}
+        out["p"] = float(np.max(np.abs(R[sl["p"]])))
+        return out
+
+    def merit(self, R) -> float:
+        """Scalar residual measure: force densities / max(1, alpha) (they are O(alpha)) plus |J - 1|."""
+        n = self.residual_norms(R)
+        return max(n["b"], n["w"]) / max(1.0, self.alpha) + n["p"]
+
+    def step_scale(self) -> np.ndarray:
+        """Scale of the unknowns for step norms: 1 for b and w, 1/max(1, alpha) for the pressure."""
+        s = np.ones(self.n_dof)
+        s[self.field_slices()["p"]] = 1.0 / max(1.0, self.alpha)
+        return s
+
+    def constraint_slice(self) -> slice:
+        return self.field_slices()["p"]
+
+    def relative_change(self, x, dx) -> float:
+        r"""Largest relative change of a stretch under the step ``dx``: :math:`|\delta b|/b` and
+        :math:`|\delta z_s|/z_s` at the nodes (a value near 1 can invert the map)."""
+        f, d = self.unpack(x), self.unpack(dx)
+        rb = np.max(np.abs(d["b"]) / np.abs(f["b"]))
+        zs = self.dZk + f["w"] @ self.grid.Do.T
+        dzs = d["w"] @ self.grid.Do.T
+        return float(max(rb, np.max(np.abs(dzs) / np.abs(zs))))
+
+    # ------------------------------------------------------------------ states
+    def uniform_state(self) -> np.ndarray:
+        """The unperturbed cylinder (the only uniform state of a fixed period) with its exact
+        pressure :math:`p = \\alpha\\gamma + P_{rR}(\\mathbf I)`."""
+        P, _ = self.model.constitutive(np.array([[1.0], [0.0], [0.0], [1.0], [1.0]]))
+        pc = np.zeros(self.shapes["p"])
+        pc[:, 0] = self.coef + P[0, 0]
+        return self.pack(np.full(self.shapes["b"], 0.5), np.zeros(self.shapes["w"]), pc)
+
+    def slender_state(self, shape) -> np.ndarray:
+        r"""Initial guess from a slender ``shape`` (bead at z = 0; ``z -> (h, h', h'')``) in slender
+        kinematics: :math:`r = R h(z)`, z uniform across the section at the node's slender position,
+        and the pressure that balances the normal traction, :math:`p = P_{rR} h + \alpha\gamma\kappa`."""
+        zg = self.map.slender_z(self.grid.s)
+        h, hp, hpp = shape(zg)
+        q1 = 1 + hp * hp
+        kap = 1 / (h * np.sqrt(q1)) - hpp / q1**1.5
+        b = np.tile(h * h / 2, (self.shapes["b"][0], 1))
+        w = np.tile((zg - self.Zk)[1:], (self.shapes["w"][0], 1))
+        P, _ = self.model.constitutive(np.stack([h, 0 * h, 0 * h, 1 / h**2, h]))
+        p = self.pressure_modes(np.tile(P[0] * h + self.coef * kap, (self.shapes["p"][0], 1)))
+        return self.pack(b, w, p)
+
+    def pressure_nodal(self, x) -> np.ndarray:
+        """Pressure at (radial pressure nodes, all s nodes), shape (n - 1, N + 1)."""
+        return self.unpack(x)["p"] @ self.Cp.T
+
+    def pressure_modes(self, p_nodal) -> np.ndarray:
+        """Pressure unknowns (truncated cosine coefficients) of nodal values (n - 1, N + 1)."""
+        return self.grid.cos_coefficients(np.asarray(p_nodal, dtype=float).T).T[:, : self.Np]

@@ -1,0 +1,199 @@
+r"""Fields and conserved quantities of a discrete periodic state of the full axisymmetric model.
+
+Everything is evaluated from the spectral interpolants (polynomial in :math:`t = R^2`,
+trigonometric in s), never from a plot grid.  Units: lengths :math:`h_0`; stresses :math:`\mu`
+inside the integrals; ``Tbar`` and ``Kbar`` in the slender normalisations (below).
+
+* ``r_max = r(1, 0)`` (bead centre), ``r_min = r(1, L/2)`` (neck);
+* ``volume`` per period in units :math:`\pi h_0^3`, :math:`V = 2\int_0^{L/2} r^2 z_Z\,\mathrm dZ|_{R=1}`;
+* ``sphericity`` :math:`\kappa h_{max}/2` at the bead top (:math:`\kappa` twice the mean curvature);
+* ``Tbar`` (paper ``genT``, normalisation of ``nd_T``: :math:`\pi` absorbed, units :math:`\gamma h_0`)
+  on a *current* cross-section z = const,
+
+  .. math:: \bar T = \frac{2}{\alpha}\int_0^h \sigma_{zz}\,r\,\mathrm dr + 2\gamma h\,(\mathbf t\cdot\mathbf e_z),
+
+  found for every Gauss radius by Newton on the interpolant (:math:`r\,\mathrm dr = RJ/z_Z\,\mathrm dR`
+  along the section);
+* ``Kbar`` (paper ``eshelby``, normalisation of ``barK``, comparable with the slender pbar) on a
+  *reference* cross-section Z = const,
+
+  .. math:: \bar K = \frac{1}{\alpha}\Big[-2\int_0^1 \Pi_{ZZ}R\,\mathrm dR + \frac32\Big],\qquad
+            \Pi_{ZZ} = r_Z P_{rZ} + z_Z P_{zZ} - pJ - W ;
+
+  (for the cylinder :math:`\bar K = \gamma + 3/(2\alpha)`, the slender pbar at h = 1);
+  both in the units of the slender model (:math:`\gamma_0`, the reference surface tension, with
+  :math:`\alpha = \gamma_0/(\mu h_0)` and ``SurfaceEnergy(gamma)``);
+* ``Tbar_material``: the axial force through the material section Z = const; equal to ``Tbar`` at
+  equilibrium and constant to rounding *by construction* (the discrete axial force balance is
+  exact), so it is a check of the assembly, not an error indicator.
+
+The spreads (max - min along the cell) of ``tension(z)`` and ``eshelby(Z)`` vanish for the exact
+solution: they are a posteriori error indicators of the discretisation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..numerics.fourier import MirrorGrid
+from ..numerics.polynomials import lagrange_matrices
+from .axisymmetric_cell import kinematics
+
+__all__ = ["FieldEvaluator", "diagnostics", "tension", "eshelby", "resolution_tails"]
+
+
+class FieldEvaluator:
+    """Primitive fields of a discrete state at arbitrary (t, s) for the radial points ``t``."""
+
+    def __init__(self, cell, x, t=None):
+        self.cell = cell
+        rb, g = cell.radial, cell.grid
+        self.t = rb.t_e if t is None else np.atleast_1d(np.asarray(t, dtype=float))
+        fl = cell.unpack(x)
+        Vb, Db = lagrange_matrices(rb.t_b, self.t)
+        Vz, Dz = lagrange_matrices(rb.t_z, self.t)
+        Vp, _ = lagrange_matrices(rb.t_p, self.t)
+        rows = {"b": Vb @ fl["b"], "bt": Db @ fl["b"], "w": Vz @ fl["w"], "wt": Dz @ fl["w"],
+                "p": Vp @ cell.pressure_nodal(x)}
+        self.rows = rows
+        self.cos = {k: g.cos_coefficients(rows[k].T).T for k in ("b", "bt", "p")}
+        self.sin = {k: g.sin_coefficients(rows[k].T).T for k in ("w", "wt")}
+
+    def ev_cos(self, key, s, d: int = 0):
+        """Even field ``key`` at s of shape (nt, ns)."""
+        return MirrorGrid.eval_cos(self.cos[key][:, None, :], s, d)
+
+    def ev_sin(self, key, s, d: int = 0):
+        return MirrorGrid.eval_sin(self.sin[key][:, None, :], s, d)
+
+    def primitives(self, s) -> dict:
+        """b, bt, bs, zt, zs, z, Z, p, Zp, bss at (t_i, s[i, j]); ``s`` of shape (nt, ns)."""
+        s = np.asarray(s, dtype=float)
+        cell = self.cell
+        Zs = cell.dZ_of_s(s)
+        Z = cell.Z_of_s(s)
+        return dict(b=self.ev_cos("b", s), bt=self.ev_cos("bt", s), bs=self.ev_cos("b", s, 1),
+                    zt=self.ev_sin("wt", s), zs=Zs + self.ev_sin("w", s, 1), z=Z + self.ev_sin("w", s),
+                    Z=Z, p=self.ev_cos("p", s), Zp=Zs, bss=self.ev_cos("b", s, 2))
+
+    def solve_z(self, z0, tol: float = 1e-14):
+        """For each t_i and each current position z0[j], the s with z(t_i, s) = z0[j] (Newton)."""
+        z0 = np.atleast_1d(np.asarray(z0, dtype=float))
+        cell = self.cell
+        nt = len(self.t)
+        zn = cell.Zk[None, :] + np.concatenate([np.zeros((nt, 1)), self.rows["w"]], axis=1)
+        s_nodes = np.append(cell.grid.s, np.pi)
+        s = np.empty((nt, len(z0)))
+        for i in range(nt):
+            s[i] = np.interp(z0, np.append(zn[i], cell.L / 2), s_nodes)
+        for _ in range(60):
+            pr = self.primitives(s)
+            ds = (pr["z"] - z0[None, :]) / pr["zs"]
+            s = np.clip(s - ds, 0.0, np.pi)
+            if np.max(np.abs(ds)) < tol:
+                break
+        return s
+
+
+def _stress_terms(cell, pr, t):
+    F = kinematics(pr["b"], pr["bt"], pr["bs"], pr["zt"], pr["zs"], t, pr["Zp"], order=0)
+    shp = F.shape[1:]
+    P, _, W = cell.model.constitutive(F.reshape(5, -1), energy=True)
+    J = F[4] * (F[0] * F[3] - F[1] * F[2])
+    return F, P.reshape((5,) + shp), W.reshape(shp), J
+
+
+def _surface_tz(fs, s):
+    p1 = fs.primitives(s)
+    h = np.sqrt(2 * p1["b"][0])
+    # r_s = b_s / a at t = 1; t_z = z_s / |x_s|
+    tz = p1["zs"][0] / np.sqrt((p1["bs"][0] / h) ** 2 + p1["zs"][0] ** 2)
+    return h, tz
+
+
+def tension(cell, x, z) -> np.ndarray:
+    r""":math:`\bar T` of ``genT`` on the current cross-sections z (0 <= z <= L/2), see the module docstring."""
+    z = np.atleast_1d(np.asarray(z, dtype=float))
+    if np.any(z < 0) or np.any(z > cell.L / 2):
+        raise ValueError(f"z must lie in the half cell [0, {cell.L / 2!r}] (got {z.min()!r} .. {z.max()!r})")
+    rb = cell.radial
+    fe = FieldEvaluator(cell, x)
+    pr = fe.primitives(fe.solve_z(z))
+    F, P, W, J = _stress_terms(cell, pr, rb.t_e[:, None])
+    sig_zz = (P[2] * F[2] + P[3] * F[3]) / J - pr["p"]
+    bulk = rb.w_e @ (sig_zz * J / F[3])
+    fs = FieldEvaluator(cell, x, t=[1.0])
+    h, tz = _surface_tz(fs, fs.solve_z(z))
+    # units gamma_0 h0 (the slender unit): bulk in mu h0^2 / alpha, the surface term times gamma
+    return bulk / cell.alpha + 2 * (cell.coef / cell.alpha) * h * tz
+
+
+def eshelby(cell, x, Z) -> tuple:
+    r"""(:math:`\bar K`, material-section tension) on the reference cross-sections Z (0 <= Z <= L/2)."""
+    Z = np.atleast_1d(np.asarray(Z, dtype=float))
+    if np.any(Z < 0) or np.any(Z > cell.L / 2):
+        raise ValueError(f"Z must lie in the half cell [0, {cell.L / 2!r}] (got {Z.min()!r} .. {Z.max()!r})")
+    return _eshelby_s(cell, x, cell.s_of_Z(Z))
+
+
+def _eshelby_s(cell, x, s):
+    """eshelby() on the sections of computational coordinates s (the map is 1D: Z = Z(s))."""
+    rb = cell.radial
+    fe = FieldEvaluator(cell, x)
+    pr = fe.primitives(np.tile(s, (len(fe.t), 1)))
+    F, P, W, J = _stress_terms(cell, pr, rb.t_e[:, None])
+    p = pr["p"]
+    Pi_ZZ = F[1] * P[1] + F[3] * P[3] - p * J - W
+    K = (-(rb.w_e @ Pi_ZZ) + 1.5) / cell.alpha
+    PzZ = P[3] - p * F[4] * F[0]  # P_zZ - p dJ/dz_Z
+    fs = FieldEvaluator(cell, x, t=[1.0])
+    h, tz = _surface_tz(fs, s[None, :])
+    return K, (rb.w_e @ PzZ) / cell.alpha + 2 * (cell.coef / cell.alpha) * h * tz
+
+
+def diagnostics(cell, x) -> dict:
+    """All derived quantities of the state ``x`` (see the module docstring), with the arrays of
+    T and K along the cell at the surface nodes (and the neck plane)."""
+    g = cell.grid
+    out = {}
+    fs = FieldEvaluator(cell, x, t=[1.0])
+    ends = np.array([[0.0, np.pi]])
+    pe = fs.primitives(ends)
+    r_ends = np.sqrt(2 * pe["b"][0])
+    out["r_max"], out["r_min"] = float(r_ends[0]), float(r_ends[1])
+    ps = cell.primitives(cell.unpack(x), "s")
+    out["volume"] = float(4 * np.sum(g.weights * ps["b"][0] * ps["zs"][0]))
+    out["volume_error"] = out["volume"] - cell.L
+    r0, bss0, zs0 = r_ends[0], pe["bss"][0, 0], pe["zs"][0, 0]
+    kappa = 1 / r0 - bss0 / (r0 * zs0**2)  # r_zz = b_ss / (r z_s^2) on the mirror plane
+    out["sphericity"] = float(kappa * r0 / 2)
+    pa = FieldEvaluator(cell, x, t=[0.0]).ev_cos("p", ends)[0]
+    out["p_axis_bead"], out["p_axis_neck"] = float(pa[0]), float(pa[1])
+    Z_sec = np.append(cell.Zk, cell.L / 2)
+    K, Tm = _eshelby_s(cell, x, np.append(g.s, np.pi))
+    z_sec = np.clip(np.append(cell.Zk + np.concatenate([[0.0], cell.unpack(x)["w"][-1]]), cell.L / 2), 0, cell.L / 2)
+    T = tension(cell, x, z_sec)
+    out.update(Z_sections=Z_sec, K_of_Z=K, Tmat_of_Z=Tm, z_sections=z_sec, T_of_z=T)
+    for key, arr in (("Tbar", T), ("Kbar", K), ("Tbar_material", Tm)):
+        out[key] = float(np.mean(arr))
+        out[key + "_spread"] = float(np.max(arr) - np.min(arr))
+    out["energy"] = cell.energy(x)
+    return out
+
+
+def resolution_tails(cell, x) -> dict:
+    """Spectral tails of the displacement fields: ``radial`` (the largest of the last two Legendre
+    coefficients in t of b and w, relative to the largest) and ``axial`` (the largest cosine/sine
+    coefficient of b and w in the top third of the modes, relative).  The solver refines the
+    direction whose tail exceeds the error target (measured: at alpha >= 50 with N = "auto" the
+    T and K spreads are limited by n)."""
+    from numpy.polynomial import legendre as Lg
+
+    f = cell.unpack(x)
+    rad = ax = 0.0
+    for key, nodes in (("b", cell.radial.t_b), ("w", cell.radial.t_z)):
+        c = np.linalg.solve(Lg.legvander(2 * nodes - 1, len(nodes) - 1), f[key])
+        rad = max(rad, float(np.max(np.abs(c[-2:])) / np.max(np.abs(c))))
+        a = np.abs(cell.grid.cos_coefficients(f[key].T).T if key == "b" else cell.grid.sin_coefficients(f[key].T).T)
+        ax = max(ax, float(np.max(a[:, 2 * a.shape[1] // 3:]) / np.max(a)))
+    return {"radial": rad, "axial": ax}

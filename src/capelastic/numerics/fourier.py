@@ -1,0 +1,108 @@
+r"""Mirror-folded Fourier grid: fields on a period that are even or odd about two mirror planes.
+
+The computational coordinate :math:`s \in [0, \pi]` spans the half period between two mirror
+planes, ``s = 0`` and ``s = pi``, of a :math:`2\pi`-periodic problem.  A field even about both
+planes is a cosine series, a field odd about both a sine series.  The grid has the ``M = 2N + 1``
+equispaced points :math:`s_k = 2\pi k/M` of the full period and keeps ``k = 0..N``
+(``s = pi`` lies half-way between ``s_N`` and its mirror image).
+
+An odd number of points is deliberate: the first-derivative matrix of an even number of periodic
+points annihilates the Nyquist mode :math:`(-1)^k`, which becomes a spurious (checkerboard)
+pressure mode of an incompressible problem; with ``M`` odd the only null vector is the constant.
+Quadrature is the trapezoidal rule of the full period, exact for trigonometric polynomials of
+degree ``<= 2N``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["MirrorGrid"]
+
+
+class MirrorGrid:
+    r"""Mirror-folded periodic grid in :math:`s \in [0, \pi]` with Fourier differentiation.
+
+    Parameters
+    ----------
+    N : int
+        Nodes ``s_k = 2 pi k / (2N + 1)``, ``k = 0..N`` (``N >= 2``).
+
+    Attributes
+    ----------
+    s : ndarray (N+1,)
+    weights : ndarray (N+1,)
+        :math:`\int_0^\pi f\,\mathrm ds \approx \sum_k w_k f(s_k)` for even ``f``
+        (``pi/M`` at ``s = 0``, ``2 pi/M`` elsewhere).
+    De : ndarray (N+1, N+1)
+        Derivative of an even field (values at ``k = 0..N``) at ``k = 0..N``.
+    Do : ndarray (N+1, N)
+        Derivative of an odd field (values at ``k = 1..N``) at ``k = 0..N``.
+    Eo : ndarray (N+1, N)
+        Embedding of odd nodal values into ``k = 0..N`` (zero at ``s = 0``).
+    Ie : ndarray (N+1, N+1)
+        Identity (the value operator of even fields).
+    """
+
+    def __init__(self, N: int):
+        N = int(N)
+        if N < 2:
+            raise ValueError(f"N={N!r} is outside the admissible range N >= 2")
+        self.N = N
+        self.M = M = 2 * N + 1
+        self.s = 2 * np.pi / M * np.arange(N + 1)
+        self.weights = np.full(N + 1, 2 * np.pi / M)
+        self.weights[0] = np.pi / M
+        k = np.arange(M)
+        # Trefethen, Spectral Methods in MATLAB, ch. 3 (odd number of points):
+        # D_jk = (-1)^(j-k) / (2 sin(pi (j-k) / M))
+        dd = k[:, None] - k[None, :]
+        with np.errstate(divide="ignore"):
+            Df = np.where(dd == 0, 0.0, 0.5 * (-1.0) ** np.abs(dd) / np.sin(np.pi * dd / M))
+        # folding: even f_full[j] = f[min(j, M-j)]; odd f_full[j] = +-f[...], f_full[0] = 0
+        Fe = np.zeros((M, N + 1))
+        Fo = np.zeros((M, N))
+        for j in range(M):
+            m = min(j, M - j)
+            Fe[j, m] = 1.0
+            if m > 0:
+                Fo[j, m - 1] = 1.0 if j <= N else -1.0
+        self.De = Df[: N + 1] @ Fe
+        self.Do = Df[: N + 1] @ Fo
+        self.De[0] = 0.0  # the derivative of an even field vanishes on the mirror plane exactly
+        self.Ie = np.eye(N + 1)
+        self.Eo = np.zeros((N + 1, N))
+        self.Eo[1:] = np.eye(N)
+        mm = np.arange(N + 1)
+        self._cos_inv = np.linalg.inv(np.cos(np.outer(self.s, mm)))
+        self._sin_inv = np.linalg.inv(np.sin(np.outer(self.s[1:], mm[1:])))
+
+    def __repr__(self):
+        return f"MirrorGrid(N={self.N})"
+
+    def cos_coefficients(self, f):
+        """Coefficients a_m (m = 0..N) of the even trigonometric interpolant (along axis 0)."""
+        return self._cos_inv @ f
+
+    def sin_coefficients(self, f):
+        """Coefficients c_m (m = 1..N) of the odd interpolant of values at k = 1..N (axis 0)."""
+        return self._sin_inv @ f
+
+    @staticmethod
+    def eval_cos(coefficients, s, derivative: int = 0):
+        r""":math:`\sum_m a_m \cos(m s)` (or its ``derivative``-th derivative) at ``s`` (any shape)
+        for coefficients along the last axis of ``coefficients`` (broadcast against ``s[..., None]``)."""
+        a = np.asarray(coefficients)
+        m = np.arange(a.shape[-1])
+        arg = np.asarray(s, dtype=float)[..., None] * m
+        fn = (np.cos, lambda y: -np.sin(y), lambda y: -np.cos(y), np.sin)[derivative % 4]
+        return np.sum(fn(arg) * m**derivative * a, axis=-1)
+
+    @staticmethod
+    def eval_sin(coefficients, s, derivative: int = 0):
+        r""":math:`\sum_{m \ge 1} c_m \sin(m s)` (or a derivative) at ``s``; see :meth:`eval_cos`."""
+        c = np.asarray(coefficients)
+        m = np.arange(1, c.shape[-1] + 1)
+        arg = np.asarray(s, dtype=float)[..., None] * m
+        fn = (np.sin, np.cos, lambda y: -np.sin(y), lambda y: -np.cos(y))[derivative % 4]
+        return np.sum(fn(arg) * m**derivative * c, axis=-1)
