@@ -13,7 +13,13 @@
   refinement, eigenvalue tracking, sparse shift-invert;
 * :mod:`~capelastic.numerics.roots` -- bracketed roots (Brent) in compiled code, on callbacks;
 * :mod:`~capelastic.numerics.quadrature` -- the singularity-adapted profile quadrature;
-* :mod:`~capelastic.numerics.chebyshev` -- Chebyshev points, differentiation, parity grids.
+* :mod:`~capelastic.numerics.chebyshev` -- Chebyshev points, differentiation, parity grids;
+* :mod:`~capelastic.numerics.polynomials` -- Gauss rules on [0, 1], Lagrange matrices, Chebyshev
+  series of smooth functions and their monotone inverses;
+* :mod:`~capelastic.numerics.fourier` -- the mirror-folded Fourier grid (cosine/sine fields between
+  two mirror planes);
+* :mod:`~capelastic.numerics.pseudo_transient` -- damped Newton with a stretch limiter and chord
+  steps, pseudo-transient continuation (for large dense systems with an admissible set).
 
 The compiled modules are ordinary numba modules (``cache=True``), compiled once per installation:
 materials enter only through kernel tables (:mod:`capelastic.codegen.abi`).
