@@ -10,14 +10,17 @@ Reproduces Fig. 3 of Pandey et al. for a neo-Hookean thread at Oh = 1, computed 
   volume), orange circles at the onset alpha = 6 (the COAS pair there);
 * black dashed: the large-alpha bead radius ``bead_asymp``;
 * green squares: final states of slender time-stepped runs at alpha = 10, 50, 200 (the paper's
-  squares are 3-D runs; these are the slender model's own).
+  squares are 3-D runs; these are the slender model's own);
+* with ``--full``: black open squares, the full axisymmetric selected states (no slender
+  approximation: ``AxisymmetricModel.selected_state(Oh)``, the period the full model's own fastest
+  wavelength) at alpha = 10, 20, 50, 100, their r_min and r_max (about 12 s more).
 
 Run time: about 8 s with the kernel cache warm (40 points per curve plus three time-stepped
 runs), about 40 s on a cold cache (the profile, selection and time-stepping modules compile).
 ``--quick``: 8 points per curve, no time-stepped runs, under 2 s warm.
 
-Usage:  python examples/fig3_phase_map.py [out.png] [--quick]
-Import: ``main(out=None, quick=False) -> dict``.
+Usage:  python examples/fig3_phase_map.py [out.png] [--quick] [--full]
+Import: ``main(out=None, quick=False, full=False) -> dict``.
 """
 
 from __future__ import annotations
@@ -34,13 +37,15 @@ OH = 1.0
 ALPHA_RANGE = (None, 1000.0)  # None: start at the critical point
 N_ALPHA, QUICK_N_ALPHA = 40, 8
 DYNAMICS_ALPHA = (10.0, 50.0, 200.0)
+FULL_ALPHA = (10.0, 20.0, 50.0, 100.0)
+FULL_TOL = 1e-8
 DEFAULT_OUT = "fig3_phase_map.png"
 
 # --------------------------------------------------------------------------- Material
 material = ce.NeoHookean()
 
 
-def main(out=None, quick=False) -> dict:
+def main(out=None, quick=False, full=False) -> dict:
     """Compute and plot the phase map; return its headline numbers.
 
     Returns
@@ -49,7 +54,8 @@ def main(out=None, quick=False) -> dict:
         ``alpha_c``, ``h_c``, ``onset`` (alpha), ``onset_pair`` (COAS h1, h2 at the onset),
         ``bead_asymptote``, ``Oh``, the curves ``coas_alpha/coas_h1/coas_h2``,
         ``sel_alpha/sel_h_min/sel_h_max/sel_wavelength``, ``boas_alpha/boas_R_lo/boas_R_hi``,
-        ``dyn_alpha/dyn_h_min/dyn_h_max``, and ``phase_map`` (the :class:`PhaseMap`).
+        ``dyn_alpha/dyn_h_min/dyn_h_max``, ``phase_map`` (the :class:`PhaseMap`) and, with
+        ``full``, ``full_alpha/full_r_min/full_r_max`` (the full axisymmetric selected states).
     """
     out = DEFAULT_OUT if out is None else out
     # ----------------------------------------------------------------------- Model / Solve
@@ -64,6 +70,14 @@ def main(out=None, quick=False) -> dict:
     for a, lo, hi in zip(pm.dyn_alpha, pm.dyn_h_min, pm.dyn_h_max):
         print(f"time-stepped alpha = {a:g}: string {lo:.4f}, bead {hi:.4f}")
     print(f"phase map computed in {pm.seconds:.1f} s")
+    full_states = []
+    if full:
+        # ------------------------------------------------------------------- Full model
+        for a in FULL_ALPHA:
+            f = ce.AxisymmetricModel(material, alpha=a).selected_state(Oh=OH, tol=FULL_TOL)
+            full_states.append(f)
+            print(f"full axisymmetric alpha = {a:g}: r_min {f.r_min:.6f}, r_max {f.r_max:.6f} "
+                  f"(wavelength {f.wavelength:.4f}, error estimate {f.error_estimate:.0e}, {f.time:.1f} s)")
 
     # ----------------------------------------------------------------------- Plot
     import matplotlib
@@ -72,7 +86,11 @@ def main(out=None, quick=False) -> dict:
     import matplotlib.pyplot as plt
 
     fig, ax = pm.plot()
-    ax.set_title(f"Phase map, neo-Hookean, Oh = {OH:g} (slender model)")
+    if full_states:
+        fa = [f.alpha for f in full_states]
+        ax.plot(fa + fa, [f.r_min for f in full_states] + [f.r_max for f in full_states], "ks", mfc="none", ms=7,
+                label="full axisymmetric, selected")
+    ax.set_title(f"Phase map, neo-Hookean, Oh = {OH:g} (slender model" + ("; squares: full axisymmetric)" if full else ")"))
     fig.set_size_inches(8.6, 4.8)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))  # keep the curves clear
     fig.tight_layout()
@@ -83,9 +101,11 @@ def main(out=None, quick=False) -> dict:
              "boas_alpha", "boas_R_lo", "boas_R_hi", "dyn_alpha", "dyn_h_min", "dyn_h_max")
     return {"alpha_c": cp.alpha_c, "h_c": cp.h_c, "onset": pm.onset, "onset_pair": tuple(pm.onset_pair),
             "bead_asymptote": pm.bead_asymptote, "Oh": pm.Oh, **{k: np.asarray(getattr(pm, k)) for k in names},
-            "phase_map": pm}
+            "phase_map": pm, **({"full_alpha": np.array([f.alpha for f in full_states]),
+                                 "full_r_min": np.array([f.r_min for f in full_states]),
+                                 "full_r_max": np.array([f.r_max for f in full_states])} if full else {})}
 
 
 if __name__ == "__main__":
     _args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(_args[0] if _args else None, quick="--quick" in sys.argv)
+    main(_args[0] if _args else None, quick="--quick" in sys.argv, full="--full" in sys.argv)

@@ -270,6 +270,16 @@ def test_fig5_selected_profiles(fig5):
         # uniform thread of the same pressure as the string; pressure balance at the top
         assert r["sphericity"] == pytest.approx((r["pbar"] - P_hand(NH, alpha, r["h_max"]) + 1 / r["h_max"])
                                                 * r["h_max"] / 2, abs=1e-9)
+    # the full axisymmetric states (quick: alpha = 10): exact statements only, never slender numbers
+    full = {a: r["full"] for a, r in fig5.items() if "full" in r}
+    assert full
+    for alpha, f in full.items():
+        assert f.error_estimate <= f.tolerance <= 1e-8
+        assert abs(f.volume - f.wavelength) < 1e-12 * f.wavelength  # the cylinder's volume
+        z = np.linspace(0, f.wavelength, 17)
+        assert np.max(np.abs(f.tension(z) - f.Tbar)) <= f.error_estimate + 1e-12
+        assert f.wavelength == pytest.approx(2 * math.pi / f.q, rel=1e-14)
+        assert set(fig5[alpha]["differences"]) == {"r_min/h_min", "r_max/h_max", "Tbar/Tbar", "Kbar/pbar"}
     alphas = sorted(fig5)
     s = [fig5[a]["sphericity"] for a in alphas]
     assert np.all(np.diff(s) > 0)          # COAS-like at alpha = 10, bead-like at large alpha
@@ -305,3 +315,28 @@ def test_gent_phase_map_saturates_at_locking(gent):
     assert np.all(g["sel_h_min"] > lo)
     assert g["sel_h_min"][-1] == pytest.approx(g["coas_h1"][-1], rel=0.03)
     assert g["coas_h2"][-1] < g["locking"][1]
+
+
+# ---------------------------------------------------------------------------------------------- 2D fields
+def test_axisymmetric_fields(tmp_path_factory):
+    res = run("axisymmetric_fields", tmp_path_factory)
+    s, f = res["state"], res["fields"]
+    # the plot grid includes the axis, the surface and both mirror planes
+    assert np.all(f["r"][0] == 0.0) and np.allclose(f["r"][-1, [0, -1]], [s.r_max, s.r_min], atol=1e-12)
+    assert f["z"][0, 0] == 0.0 and abs(f["z"][0, -1] - s.wavelength / 2) < 1e-12
+    # the pressure on the axis agrees with the state's own interpolation at the two planes
+    assert f["p"][0, 0] == pytest.approx(s.p_axis_bead, rel=1e-12)
+    assert f["p"][0, -1] == pytest.approx(s.p_axis_neck, rel=1e-12)
+    # incompressible to the discretisation error between the constraint points
+    assert res["max_J_error"] < 1e-3
+    # the thread is stretched, the bead compressed axially (z_Z < 1 at the bead centre's axis)
+    assert f["stretch_z"][0, -1] > 1 > f["stretch_z"][0, 0]
+
+
+def test_fig3_full_markers(tmp_path):
+    """The --full path of the phase-map example (one alpha here): full selected states as markers."""
+    mod = load("fig3_phase_map")
+    mod.FULL_ALPHA = (10.0,)
+    res = mod.main(out=str(tmp_path / "f.png"), quick=True, full=True)
+    assert (tmp_path / "f.png").stat().st_size > 10_000
+    assert list(res["full_alpha"]) == [10.0] and res["full_r_min"][0] < 1 < res["full_r_max"][0]

@@ -42,6 +42,7 @@ _LAZY = {
     "Result": "results.base", "read_result": "results.base",
     "Profile": "results.profile", "CoexistenceResult": "results.uniform", "CriticalPoint": "results.uniform",
     "FastestMode": "results.modes", "SelectedState": "results.selection", "EvolutionResult": "results.evolution",
+    "AxisymmetricState": "results.axisymmetric", "AxisymmetricSelectedState": "results.axisymmetric",
     "sweep": "studies.sweeps", "SweepResult": "studies.sweeps",
     "phase_map": "studies.phase_map", "PhaseMap": "studies.phase_map",
 }
@@ -76,7 +77,7 @@ __all__ = [
     "rayleigh_growth_rate", "stokes_growth_rate", "slender_growth_rate",
     # results
     "Result", "read_result", "CoexistenceResult", "CriticalPoint", "Profile", "FastestMode", "SelectedState",
-    "EvolutionResult",
+    "EvolutionResult", "AxisymmetricState", "AxisymmetricSelectedState",
     # sweeps and the phase map
     "sweep", "SweepResult", "phase_map", "PhaseMap",
     # errors
