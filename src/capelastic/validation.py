@@ -49,3 +49,15 @@ def check_range(name: str, value, lo=None, hi=None, *, lo_open=True, hi_open=Tru
         raise ValueError(f"{name}={value!r} is outside the admissible range {lo_s} {'<' if lo_open else '<='} {name} "
                          f"{'<' if hi_open else '<='} {hi_s}")
     return v
+
+
+def check_integer(name: str, value, minimum: int, what: str = "") -> int:
+    """An integer parameter >= minimum; ValueError naming it, its value and the admissible range."""
+    label = f"{name}={value!r}" + (f" ({what})" if what else "")
+    try:
+        iv = int(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{label} must be an integer >= {minimum}") from None
+    if isinstance(value, bool) or iv != value or iv < minimum:
+        raise ValueError(f"{label} is outside the admissible range: an integer >= {minimum}")
+    return iv

@@ -201,17 +201,11 @@ class AxisymmetricState(Result):
         return d
 
     def plot(self, ax=None, n_points: int = 801, **kw):
-        """The free surface (both sides of the axis) over one period."""
-        import matplotlib.pyplot as plt
+        """The free surface (both sides of the axis) over one period; returns (fig, ax)."""
+        from .base import plot_outline
 
-        fig, ax = (ax.figure, ax) if ax is not None else plt.subplots(figsize=(8, 2.5))
         z, h = self.surface(n_points)
-        (line,) = ax.plot(z, h, **kw)
-        ax.plot(z, -h, color=line.get_color())
-        ax.set_xlabel(r"$z/h_0$")
-        ax.set_ylabel(r"$r/h_0$")
-        ax.set_aspect("equal", adjustable="datalim")
-        return fig, ax
+        return plot_outline(ax, z, h, r"$z/h_0$", r"$r/h_0$", figsize=(8, 2.5), **kw)
 
     def _write_extra(self, g) -> None:
         from .profile import _energy_record

@@ -269,6 +269,19 @@ def read_result(path) -> Result:
         return _KINDS[f.attrs["kind"]]._read(f, path)
 
 
+def plot_outline(ax, z, h, xlabel: str, ylabel: str, figsize=(7, 2.5), **kw):
+    """Draw a thread's outline, h and its mirror image -h; returns (fig, ax) (new axes if None)."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = (plt.subplots(figsize=figsize) if ax is None else (ax.figure, ax))
+    (line,) = ax.plot(z, h, **kw)
+    ax.plot(z, -h, color=line.get_color())
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_aspect("equal", adjustable="datalim")
+    return fig, ax
+
+
 def finite_or_raise(name: str, value, path) -> float:
     """Check a scalar read from a file: finite, or CheckpointError naming the field."""
     v = float(value)

@@ -290,16 +290,10 @@ class Profile(Result):
     # ------------------------------------------------------------------ plots and files
     def plot(self, ax=None, n: int = 801, **kw):
         """Plot h and its mirror image -h (the thread's outline); returns (fig, ax)."""
-        import matplotlib.pyplot as plt
+        from .base import plot_outline
 
-        fig, ax = (plt.subplots(figsize=(7, 2.5)) if ax is None else (ax.figure, ax))
         z, h = self.sample(n)
-        (line,) = ax.plot(z, h, **kw)
-        ax.plot(z, -h, color=line.get_color())
-        ax.set_xlabel(r"$\bar z$")
-        ax.set_ylabel(r"$\bar h$")
-        ax.set_aspect("equal", adjustable="datalim")
-        return fig, ax
+        return plot_outline(ax, z, h, r"$\bar z$", r"$\bar h$", **kw)
 
     def _write(self, g) -> None:
         d = self.data

@@ -119,23 +119,14 @@ def transfer(cell_from: AxisymmetricCell, x_from, cell_to: AxisymmetricCell) -> 
 
 
 def _check_grid(n, N):
-    try:
-        ni = int(n)
-    except (TypeError, ValueError):
-        ni = None
-    if ni is None or ni != n or ni < 4:
-        raise ValueError(f"n={n!r} (radial nodes) is outside the admissible range: an integer >= 4")
+    from ...validation import check_integer
+
+    ni = check_integer("n", n, 4, "radial nodes")
     if isinstance(N, str):
         if N != "auto":
             raise ValueError(f"N={N!r} must be 'auto' or an integer >= 16")
         return ni, N
-    try:
-        Ni = int(N)
-    except (TypeError, ValueError):
-        Ni = None
-    if Ni is None or Ni != N or Ni < 16:
-        raise ValueError(f"N={N!r} (axial nodes) is outside the admissible range: 'auto' or an integer >= 16")
-    return ni, Ni
+    return ni, check_integer("N", N, 16, "axial nodes")
 
 
 def _check_problem(model, period: float):

@@ -48,13 +48,9 @@ def _checks(model, q, Oh, n):
 
 
 def _check_n(n):
-    try:
-        ni = int(n)
-    except (TypeError, ValueError):
-        raise ValueError(f"n={n!r} (Chebyshev points) must be an integer >= {N_MIN}") from None
-    if ni != n or ni < N_MIN:
-        raise ValueError(f"n={n!r} (Chebyshev points) is outside the admissible range: an integer >= {N_MIN}")
-    return ni
+    from ...validation import check_integer
+
+    return check_integer("n", n, N_MIN, "Chebyshev points")
 
 
 def default_n(model, q, Oh) -> int:
