@@ -2,8 +2,11 @@
 scipy solve_ivp, measured in one run, on two forms a user would write:
 
 * the first-order form ``nd_T``: :math:`h' = \sqrt{f(h)}` from the tension integral, integrated from
-  h = 1 (z = 0) towards both plateaus, each with a terminal event when h' has fallen to 1e-12 of
-  its maximum (beyond it h is the plateau) -- the strongest simple baseline (DOP853);
+  h = 1 (z = 0) towards both plateaus, each with a terminal event when h' has fallen to 1e-6 of
+  its maximum (beyond it h is the plateau) -- the strongest simple baseline (DOP853).  The event
+  sits above the rounding floor of f(h) (a difference of O(1) terms whose square root is ~1e-8 of
+  the slope's maximum): a lower threshold (1e-12, tried) leaves the error unchanged but makes the
+  step-size control chase rounding noise near the plateau, 10-100x slower at rtol <= 1e-11;
 * the second-order form ``nd_P`` from the middle of the front (DOP853, LSODA).
 
 Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_profiles.py
@@ -109,8 +112,8 @@ def baseline_nd_T(rtol, h1, h2, pb, T):
     def rhs(z, y):  # the rising front: dh/dz = +sqrt(f(h)) in both directions of integration
         return [slope(y[0])]
 
-    def flat(z, y):  # h' has fallen to 1e-12 of its maximum: the plateau, to rounding
-        return slope(y[0]) - 1e-12 * smax
+    def flat(z, y):  # h' has fallen to 1e-6 of its maximum: the plateau (above f's rounding floor)
+        return slope(y[0]) - 1e-6 * smax
 
     flat.terminal = True
 

@@ -400,7 +400,7 @@ def test_cli_equilibrium_axisymmetric(tmp_path):
     d = json.loads(r.stdout)
     assert d["model"] == "axisymmetric" and abs(d["r_min"] - REF["nh_a20"]["r_min"]) < 1e-7
     assert out.exists() and (tmp_path / "s.png").exists()
-    bad = subprocess.run(cmd[:7] + ["5", "--period", "30", "-o", str(out), "--json"], capture_output=True, text=True)
+    bad = subprocess.run(cmd[:7] + ["5", "--period", "30", "-o", str(tmp_path / "bad.h5"), "--json"], capture_output=True, text=True)
     assert bad.returncode == 2 and json.loads(bad.stdout)["error"] == "NoSolutionError"
 
 

@@ -62,7 +62,90 @@ def test_crafted_profile_file_is_refused(tmp_path):
     path = tmp_path / "p.h5"
     prof.to_hdf5(path)
     assert np.array_equal(ce.read_result(path).h(np.array([0.0, 1.0])), prof.h(np.array([0.0, 1.0])))
-    with h5py.File(path, "a") as f:
-        f["panels"].attrs["n"] = 40  # series longer than the stored coefficients: out-of-bounds reads
+    _edit_panels(path, _set_attr("n", 40))  # series longer than the stored coefficients: out-of-bounds reads
+    with pytest.raises(ce.CheckpointError, match="SHA-256 digest"):
+        ce.read_result(path)
+    prof.to_hdf5(path, overwrite=True)
+    _edit_panels(path, _set_attr("n", 40), redigest=True)  # crafted: the digest recomputed
     with pytest.raises(ce.CheckpointError, match="has shape"):
         ce.read_result(path)
+
+
+def _edit_panels(path, fn, redigest=False):
+    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest
+
+    with h5py.File(path, "r+") as f:
+        fn(f["panels"])
+        if redigest:  # a crafted file: the attacker recomputes the digest
+            f.attrs[DIGEST_ATTR] = content_digest(f)
+
+
+def _replace(name, fn):
+    def edit(g):
+        a = fn(np.array(g[name]))
+        del g[name]
+        g.create_dataset(name, data=a)
+    return edit
+
+
+def _set_attr(name, value):
+    def edit(g):
+        g.attrs[name] = value
+    return edit
+
+
+EDITS = {
+    "panel kind swapped": _replace("kinds", lambda a: np.where(a == a[0], (a[0] + 1) % 5, a).astype(a.dtype)),
+    "panel shifted in z": _replace("zlo", lambda a: a + 0.3),
+    "end of the window edited": _set_attr("z_hi", -1.0),
+    "ends of the stretch map swapped": _replace("tt", lambda a: a[:, ::-1].copy()),
+    "series of z(h) scaled": _replace("cz", lambda a: a * 1.001),
+}
+
+
+@pytest.mark.parametrize("edit", sorted(EDITS))
+def test_edited_profile_values_are_refused(tmp_path, edit):
+    """Value edits that keep every shape valid (the audit of issue 8: a swapped panel kind read
+    h = 0, a shifted panel or an edited window end a wrong h(z) by up to 1.5): refused by the content
+    digest, and -- for a crafted file whose digest was recomputed -- by the physics: the panels must
+    reproduce the file's own samples h(z) and a constant T, pbar."""
+    prof = ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence_profile()
+    for redigest, match in ((False, "SHA-256 digest"), (True, "edited|inconsistent|not an equilibrium|fail to evaluate")):
+        path = tmp_path / f"p{int(redigest)}.h5"
+        prof.to_hdf5(path)
+        _edit_panels(path, EDITS[edit], redigest)
+        with pytest.raises(ce.CheckpointError, match=match):
+            ce.read_result(path)
+
+
+def test_every_result_file_carries_a_verified_digest(tmp_path):
+    m = ce.SlenderModel(ce.NeoHookean(), 20.0)
+    for i, r in enumerate((m.coexistence(), m.selected_state(1.0))):
+        path = tmp_path / f"r{i}.h5"
+        r.to_hdf5(path)
+        assert type(ce.read_result(path)) is type(r)
+        with h5py.File(path, "r+") as f:
+            f.attrs["alpha"] = 20.5  # a plausible edit of a root attribute
+        with pytest.raises(ce.CheckpointError, match="SHA-256 digest"):
+            ce.read_result(path)
+        with h5py.File(path, "r+") as f:
+            del f.attrs["content_sha256"]
+        with pytest.raises(ce.CheckpointError, match="no content digest"):
+            type(r).from_hdf5(path)
+
+
+def test_results_never_overwrite_silently(tmp_path, capsys):
+    co = ce.SlenderModel(ce.NeoHookean(), 10.0).coexistence()
+    path = tmp_path / "co.h5"
+    co.to_hdf5(path)
+    with pytest.raises(FileExistsError, match="overwrite=True"):
+        co.to_hdf5(path)
+    co.to_hdf5(path, overwrite=True)
+    before = path.read_bytes()
+    assert main(["coexistence", "--alpha", "12", "-o", str(path), "--json"]) == 2
+    d = json.loads(capsys.readouterr().out)
+    assert d["error"] == "FileExistsError" and "--overwrite" in d["message"]
+    assert path.read_bytes() == before  # untouched, and refused before computing
+    assert main(["coexistence", "--alpha", "12", "-o", str(path), "--overwrite", "--json"]) == 0
+    capsys.readouterr()
+    assert ce.read_result(path).alpha == 12.0

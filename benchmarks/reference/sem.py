@@ -205,7 +205,6 @@ class SEM:
         return r, rR, rZ, zR, zZ, p, Rq
 
     def surf_vars(self, U):
-        N1 = self.N + 1
         rl = U[self.snode]
         zl = U[self.snode + self.Nx]
         sZ = (2 / self.hZs)[:, None]

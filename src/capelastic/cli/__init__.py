@@ -92,6 +92,10 @@ def build_parser() -> argparse.ArgumentParser:
         mod = importlib.import_module(f"{commands.__name__}.{info.name}")
         p = sub.add_parser(mod.NAME, help=mod.HELP, description=mod.HELP)
         mod.add_arguments(p)
+        opts = p._option_string_actions
+        if ("--output" in opts or "--plot" in opts) and not getattr(mod, "RESUMES_OUTPUT", False):
+            p.add_argument("--overwrite", action="store_true",
+                           help="replace existing output files (default: an existing file is an error)")
         p.set_defaults(_run=mod.run)
     return parser
 
@@ -122,7 +126,9 @@ def main(argv=None) -> int:
 
 
 def _check_paths(args) -> None:
-    """Output files must go to an existing, writable directory: say so before computing anything."""
+    """Output files must go to an existing, writable directory and must not replace an existing
+    file unless ``--overwrite`` is given (``evolve --restart F -o F`` continues F): say so before
+    computing anything."""
     import os
     from pathlib import Path
 
@@ -130,7 +136,11 @@ def _check_paths(args) -> None:
         path = getattr(args, name, None)
         if not path:
             continue
-        d = Path(path).expanduser().parent
+        p = Path(path).expanduser()
+        resumed = getattr(args, "restart", None) and Path(args.restart).expanduser().resolve() == p.resolve()
+        if hasattr(args, "overwrite") and p.exists() and not args.overwrite and not resumed:
+            raise FileExistsError(f"--{name} {path} exists; pass --overwrite to replace it")
+        d = p.parent
         if not d.is_dir():
             raise FileNotFoundError(f"--{name} {path}: directory {d} does not exist")
         if not os.access(d, os.W_OK):

@@ -86,12 +86,17 @@ class FieldEvaluator:
         s = np.empty((nt, len(z0)))
         for i in range(nt):
             s[i] = np.interp(z0, np.append(zn[i], cell.L / 2), s_nodes)
+        prev = np.inf
         for _ in range(60):
             pr = self.primitives(s)
             ds = (pr["z"] - z0[None, :]) / pr["zs"]
             s = np.clip(s - ds, 0.0, np.pi)
-            if np.max(np.abs(ds)) < tol:
+            step = float(np.max(np.abs(ds)))
+            # converged, or at the rounding floor of z(s) (Newton's steps stop shrinking there;
+            # a fixed 1e-14 is out of reach for some grids and would run all 60 iterations)
+            if step < tol or (step < 1e-11 and step > 0.25 * prev):
                 break
+            prev = step
         return s
 
 

@@ -92,3 +92,63 @@ def read_material(group: h5py.Group):
 
     params = json.loads(group.attrs["material_parameters"])
     return material_from_dict({"type": group.attrs["material"], **params})
+
+
+#: Root attribute holding the SHA-256 of everything else in a result file (see :func:`content_digest`).
+DIGEST_ATTR = "content_sha256"
+
+
+def _digest_bytes(v) -> bytes:
+    if isinstance(v, str):
+        return b"s" + v.encode()
+    if isinstance(v, bytes):
+        return b"b" + v
+    a = np.asarray(v)
+    if a.dtype.kind in "OSU":  # strings (variable or fixed length): their text
+        return b"o" + repr([x.decode() if isinstance(x, bytes) else str(x) for x in a.ravel().tolist()]).encode()
+    return f"{a.dtype.str}{a.shape}".encode() + np.ascontiguousarray(a).tobytes()
+
+
+def content_digest(group: h5py.Group) -> str:
+    """SHA-256 of a group's whole content -- every attribute (except the digest itself) and every
+    dataset's dtype, shape and bytes, recursively, in sorted name order -- as it reads back from
+    the file.  Written last by ``Result.to_hdf5`` and verified before a reader uses any value, so an
+    edited value or a flipped byte (which fletcher32 misses once a chunk is rewritten with a fresh
+    checksum) is refused rather than returned."""
+    import hashlib
+
+    h = hashlib.sha256()
+
+    def walk(g):
+        for k in sorted(g.attrs):
+            if g is group and k == DIGEST_ATTR:
+                continue
+            h.update(b"a" + k.encode() + b"\0" + _digest_bytes(g.attrs[k]))
+        if isinstance(g, h5py.Dataset):
+            h.update(b"d" + _digest_bytes(g[()]))
+            return
+        for k in sorted(g):
+            h.update(b"n" + k.encode() + b"\0")
+            walk(g[k])
+
+    walk(group)
+    return h.hexdigest()
+
+
+def verify_digest(f: h5py.File, path) -> None:
+    """Raise CheckpointError unless the file's content matches the digest it records."""
+    want = f.attrs.get(DIGEST_ATTR)
+    if want is None:
+        raise CheckpointError(f"{path}: no content digest ({DIGEST_ATTR!r} attribute): not written by "
+                              "Result.to_hdf5 of this capelastic version, or the attribute was removed")
+    try:
+        got = content_digest(f)
+    except (OSError, ValueError, KeyError) as exc:  # a dataset that fails its fletcher32 check reads as OSError
+        raise CheckpointError(f"{path}: unreadable content ({type(exc).__name__}: {exc})") from None
+    if _plain_str(want) != got:
+        raise CheckpointError(f"{path}: content does not match its SHA-256 digest (the file was edited or is "
+                              "corrupt); refusing to read it")
+
+
+def _plain_str(v) -> str:
+    return v.decode() if isinstance(v, bytes) else str(v)

@@ -29,7 +29,8 @@ import attrs
 import numpy as np
 
 from ..errors import CheckpointError
-from ._hdf5 import FORMAT, open_result, provenance as _provenance, read_material, write_header
+from ._hdf5 import (DIGEST_ATTR, FORMAT, content_digest, open_result, provenance as _provenance, read_material,
+                    verify_digest, write_header)
 
 _KINDS: dict[str, type] = {}
 #: Root attributes written by the header: fields of these names are not flattened onto the root.
@@ -67,6 +68,10 @@ class Result:
     """Base class of every solver result (see the module docstring)."""
 
     KIND: ClassVar[str] = "result"
+    #: Whether files of this kind are whole-file results (written once by :meth:`to_hdf5`, carrying a
+    #: content digest that readers verify).  False for files appended as a run goes (evolution runs,
+    #: sweeps): those protect their records with per-record SHA-256 digests of their own.
+    DIGESTED: ClassVar[bool] = True
     #: Units of fields (field name -> unit string), written beside the values.
     UNITS: ClassVar[dict] = {}
     #: Fields that are recomputable views and are not written (e.g. a cached object).
@@ -107,10 +112,12 @@ class Result:
         return out
 
     # ------------------------------------------------------------------ HDF5
-    def to_hdf5(self, path, *, overwrite: bool = True) -> Path:
-        """Write the result (atomically: a temporary file renamed into place).
+    def to_hdf5(self, path, *, overwrite: bool = False) -> Path:
+        """Write the result (atomically: a temporary file renamed into place), with a SHA-256
+        digest of its whole content that every reader verifies.
 
-        Raises FileExistsError if ``path`` exists and ``overwrite`` is False.
+        Raises FileExistsError if ``path`` exists and ``overwrite`` is False (the default: an
+        existing file is never replaced silently).
         """
         import h5py
 
@@ -125,6 +132,9 @@ class Result:
         try:
             with h5py.File(tmp, "w") as f:
                 self._write(f)
+                if self.DIGESTED:
+                    f.flush()
+                    f.attrs[DIGEST_ATTR] = content_digest(f)
             os.replace(tmp, path)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
@@ -161,7 +171,7 @@ class Result:
         """Read a file written by :meth:`to_hdf5` (of this class or, on the base, of any kind)."""
         kinds = tuple(k for k, c in _KINDS.items() if issubclass(c, cls))
         with open_result(path, kinds) as f:
-            return _KINDS[f.attrs["kind"]]._read(f, path)
+            return _read_verified(f, path)
 
     @classmethod
     def _read(cls, g, path) -> "Result":
@@ -266,7 +276,14 @@ def read_result(path) -> Result:
     from . import _register_all  # noqa: F401  (every result class, so every kind is known)
 
     with open_result(path, tuple(_KINDS)) as f:
-        return _KINDS[f.attrs["kind"]]._read(f, path)
+        return _read_verified(f, path)
+
+
+def _read_verified(f, path) -> Result:
+    cls = _KINDS[f.attrs["kind"]]
+    if cls.DIGESTED:
+        verify_digest(f, path)
+    return cls._read(f, path)
 
 
 def plot_outline(ax, z, h, xlabel: str, ylabel: str, figsize=(7, 2.5), **kw):

@@ -65,6 +65,7 @@ class EvolutionResult(Result):
     path: str | None = None
 
     KIND = _KIND
+    DIGESTED = False  # appended as the run goes; checkpoints carry their own SHA-256 per array
 
     @property
     def energy(self) -> np.ndarray:
@@ -101,9 +102,16 @@ class EvolutionResult(Result):
                 **self.stats, "path": self.path}
 
     # ------------------------------------------------------------------ HDF5
-    def to_hdf5(self, path):
-        """Write final state, diagnostics and snapshots (no checkpoint: not restartable)."""
+    def to_hdf5(self, path, *, overwrite: bool = False):
+        """Write final state, diagnostics and snapshots (no checkpoint: not restartable).
+
+        Raises FileExistsError if ``path`` exists and ``overwrite`` is False.
+        """
         import h5py
+        from pathlib import Path
+
+        if Path(path).exists() and not overwrite:
+            raise FileExistsError(f"{path} exists; pass overwrite=True to replace it")
 
         from ..materials import material_from_dict
         from ._hdf5 import write_dataset, write_header

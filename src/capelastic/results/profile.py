@@ -331,10 +331,12 @@ class Profile(Result):
             ends = json.loads(g.attrs["ends"])
             data["lo"], data["hi"] = tuple(ends["lo"]), tuple(ends["hi"])
             kind = str(g.attrs["profile_kind"])
+            z_s, h_s = np.array(g["z"], dtype=float), np.array(g["h"], dtype=float)
         except (KeyError, ValueError, TypeError, json.JSONDecodeError) as exc:
             raise CheckpointError(f"{path}: corrupt profile file ({type(exc).__name__}: {exc})") from None
         _validate_panels(data, kind, path)
         prof = cls(model, kind, data)
+        _check_consistent(prof, z_s, h_s, path)
         prof.provenance = {k[len("computed_"):]: v for k, v in g.attrs.items() if k.startswith("computed_")}
         return prof
 
@@ -380,6 +382,33 @@ def _energy_from_record(rec, g):
     return TotalEnergy(tuple(terms))
 
 
+def _check_consistent(prof, z_s, h_s, path) -> None:
+    """Values read back must describe one equilibrium: the panels reproduce the file's own samples
+    h(z) (two independent records of the shape), and T(z), pbar(z) evaluated from the panels equal
+    the recorded Tbar, pbar (eqs. nd_T, nd_P).  A crafted or edited file that passes the shape checks
+    (a panel kind swapped, a shifted panel, an edited end) fails here instead of returning a wrong h(z)."""
+    tol_h = 1e-9 + 100 * max(prof.error_estimate, 0.0)
+    try:
+        with np.errstate(all="ignore"):
+            if z_s.shape != h_s.shape or z_s.size < 8:
+                raise CheckpointError(f"{path}: samples z, h of shapes {z_s.shape}, {h_s.shape}")
+            h = prof.h(z_s)
+            dh = float(np.max(np.abs(h - h_s))) if np.all(np.isfinite(h)) else math.inf
+            if not dh <= tol_h:
+                raise CheckpointError(f"{path}: the panel data do not reproduce the file's samples h(z) "
+                                      f"(max difference {dh:.3g}, allowed {tol_h:.1e}): edited or inconsistent file")
+            zq = z_s[np.linspace(0, z_s.size - 1, 9).astype(int)[1:-1]]
+            scale = max(1.0, abs(prof.Tbar), abs(prof.pbar))
+            dT = float(np.max(np.abs(prof.T(zq) - prof.Tbar)))
+            dp = float(np.max(np.abs(prof.pbar_of(zq) - prof.pbar)))
+    except ArithmeticError as exc:
+        raise CheckpointError(f"{path}: panel data fail to evaluate ({type(exc).__name__}: {exc})") from None
+    tol_c = 1e-6 * scale + 100 * max(prof.error_estimate, 0.0)
+    if not (dT <= tol_c and dp <= tol_c):
+        raise CheckpointError(f"{path}: T(z), pbar(z) from the panels differ from the recorded Tbar, pbar by "
+                              f"{dT:.3g}, {dp:.3g} (allowed {tol_c:.1e}): not an equilibrium; edited file")
+
+
 def _validate_panels(d: dict, kind: str, path) -> None:
     """Shapes and ranges of panel data read from a file, checked before compiled code sees them."""
     if kind not in ("periodic", "front", "bead"):
@@ -394,7 +423,9 @@ def _validate_panels(d: dict, kind: str, path) -> None:
     for k, shp in shapes.items():
         if d[k].shape != shp:
             raise CheckpointError(f"{path}: panel array {k} has shape {d[k].shape}, expected {shp}")
-        if k != "qd" and d[k].dtype.kind == "f" and not np.all(np.isfinite(d[k][np.isfinite(d[k]) | ~np.isinf(d[k])])):
+        if k not in ("qd", "zlo", "prm", "ext_lo", "ext_hi") and d[k].dtype.kind == "f" and not np.all(np.isfinite(d[k])):
+            raise CheckpointError(f"{path}: panel array {k} holds NaN or inf")
+        if d[k].dtype.kind == "f" and np.any(np.isnan(d[k])):
             raise CheckpointError(f"{path}: panel array {k} holds NaN")
     if not set(np.unique(d["kinds"])) <= {0, 1, 2, 3, 4}:
         raise CheckpointError(f"{path}: unknown panel kinds {sorted(set(np.unique(d['kinds'])))}")

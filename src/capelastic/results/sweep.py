@@ -107,6 +107,7 @@ class SweepResult(Result):
         return t
 
     KIND = KIND
+    DIGESTED = False  # written point by point; each point carries its own SHA-256
 
     # ---------------------------------------------------------------- HDF5 (the point-by-point layout)
     def _write(self, f) -> None:

@@ -19,7 +19,7 @@ def run(args):
 
     r = SlenderModel(material_from_args(args), alpha=args.alpha).coexistence()
     if args.output:
-        r.to_hdf5(args.output)
+        r.to_hdf5(args.output, overwrite=True)  # checked up front (--overwrite)
     emit(args, r.to_dict(), f"alpha = {r.alpha:.10g}  ({r.material!r})\n"
          f"h1 = {r.h1:.15g}  (thread)\nh2 = {r.h2:.15g}  (cylinder)\npbar = {r.pbar:.15g}\nTbar = {r.Tbar:.15g}")
     return 0

@@ -18,6 +18,6 @@ def run(args):
 
     r = critical_point(material_from_args(args))
     if args.output:
-        r.to_hdf5(args.output)
+        r.to_hdf5(args.output, overwrite=True)  # checked up front (--overwrite)
     emit(args, r.to_dict(), f"alpha_c = {r.alpha_c:.15g}\nh_c = {r.h_c:.15g}\npbar = {r.pbar:.15g}\nTbar = {r.Tbar:.15g}")
     return 0

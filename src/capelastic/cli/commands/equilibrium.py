@@ -47,7 +47,7 @@ def run(args):
         st = m.periodic_state(args.period, **kw)
     else:
         st = m.selected_state(1.0 if args.Oh is None else args.Oh, **kw)
-    st.to_hdf5(args.output)
+    st.to_hdf5(args.output, overwrite=True)  # checked up front (--overwrite)
     if args.plot:
         import matplotlib
 

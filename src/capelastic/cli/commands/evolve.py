@@ -41,7 +41,7 @@ def run(args):
         length = m.fastest_mode(args.Oh).wavelength
     r = m.evolve(Oh=args.Oh, length=length, n=args.n, boundary=args.boundary, amplitude=args.amplitude,
                  mode=args.mode, seed=args.seed, restart=args.restart, t_end=args.t_end, steady_tol=args.steady_tol,
-                 wall_time=args.wall_time, output=args.output, checkpoint_every=args.checkpoint_every,
+                 wall_time=args.wall_time, output=args.output, overwrite=args.overwrite, checkpoint_every=args.checkpoint_every,
                  snapshot_dt=args.snapshot_dt, rtol=args.rtol, atol=args.atol,
                  progress=None if not args.json else False)
     d = r.to_dict()

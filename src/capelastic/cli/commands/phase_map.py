@@ -34,7 +34,7 @@ def run(args):
     pm = phase_map(mat, Oh=args.Oh, alpha_range=rng, n_alpha=args.n_alpha, prestretch=args.prestretch,
                    dynamics_alpha=args.dynamics_alpha, n_jobs=args.jobs, backend=args.backend,
                    progress=None if not args.json else False)
-    pm.to_hdf5(args.output)
+    pm.to_hdf5(args.output, overwrite=True)  # checked up front (--overwrite)
     fig, ax = pm.plot()
     fig.savefig(args.plot, dpi=150, bbox_inches="tight")
     out = {"output": args.output, "plot": args.plot, "alpha_c": pm.critical_point.alpha_c,

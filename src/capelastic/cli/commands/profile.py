@@ -34,7 +34,7 @@ def run(args):
         prof = m.bead(args.bead)
     else:
         prof = m.coexistence_profile()
-    prof.to_hdf5(args.output)
+    prof.to_hdf5(args.output, overwrite=True)  # checked up front (--overwrite)
     if args.plot:
         import matplotlib
 

@@ -6,6 +6,7 @@ point by point and a rerun of the same command resumes it.
 """
 
 NAME = "sweep"
+RESUMES_OUTPUT = True  # the output is the resume file: rerun to continue a sweep
 HELP = "run a study over a grid of parameters (joblib or dask), resumable HDF5 output"
 
 # Grid options: name on the command line -> study keyword, type (the law's parameters come from

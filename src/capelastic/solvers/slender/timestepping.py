@@ -153,9 +153,9 @@ def _want_progress(progress):
 
 
 def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mode=None, seed=None, initial=None,
-           restart=None, t_end=np.inf, steady_tol=1e-8, wall_time=None, max_steps=None, output="run.h5",
-           checkpoint_every=500, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-3, newton_tol=1e-3,
-           progress=None):
+           restart=None, t_end=np.inf, steady_tol=1e-8, wall_time=None, max_steps=None, output=None,
+           overwrite=False, checkpoint_every=500, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-3,
+           newton_tol=1e-3, progress=None):
     r"""Integrate the nonlinear slender equations ``eq:mass``, ``eq:momentum`` in time.
 
     Parameters
@@ -190,7 +190,11 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     max_steps : int, optional
         Stop (with a checkpoint) after this total number of accepted steps.
     output : path or None
-        HDF5 file with snapshots, per-step diagnostics and checkpoints (None: nothing written).
+        HDF5 file with snapshots, per-step diagnostics and checkpoints (None, the default: nothing
+        written, the run is not restartable).  With ``restart=output`` the file is continued.
+    overwrite : bool
+        Replace an existing ``output`` (that is not the ``restart`` file).  Default False: an
+        existing file is refused with FileExistsError before anything is computed.
     checkpoint_every : int
         Accepted steps between checkpoints.
     snapshot_dt : float, optional
@@ -269,6 +273,9 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     ef = None
     if output is not None:
         same = restart is not None and Path(restart).resolve() == Path(output).resolve()
+        if not same and Path(output).exists() and not overwrite:
+            raise FileExistsError(f"output={str(output)!r} exists: pass overwrite=True to replace it, or "
+                                  "restart=output to continue that run")
         if same:
             ef = EvolutionFile.reopen(output, _KIND, fields, _DIAG_SPEC, prior_diag.shape[0], len(prior_snaps))
         else:
