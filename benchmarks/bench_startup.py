@@ -53,11 +53,11 @@ def report(name, args, repeat_warm=3):
 
 def main():
     report("capelastic coexistence --alpha 102 --json", ["coexistence", "--alpha", "102", "--json"], 5)
-    report("capelastic profile --alpha 102 (COAS front)", ["profile", "--alpha", "102", "-o", "front.h5"])
+    report("capelastic profile --alpha 102 (COAS front)", ["profile", "--alpha", "102", "-o", "front.h5", "--overwrite"])
     if "--phase-map" in sys.argv:
-        report("capelastic phase-map", ["phase-map", "-o", "pm.h5", "--plot", "pm.png"], 2)
+        report("capelastic phase-map", ["phase-map", "-o", "pm.h5", "--plot", "pm.png", "--overwrite"], 2)
         report("capelastic phase-map --material gent --Jm 10",
-               ["phase-map", "--material", "gent", "--Jm", "10", "-o", "pm.h5", "--plot", "pm.png"], 2)
+               ["phase-map", "--material", "gent", "--Jm", "10", "-o", "pm.h5", "--plot", "pm.png", "--overwrite"], 2)
 
 
 if __name__ == "__main__":
