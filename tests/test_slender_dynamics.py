@@ -316,6 +316,41 @@ def test_energy_decay_and_volume_conservation_random(boundary, alpha, Oh, seed, 
     assert np.all(np.diff(E) <= 16 * EPS * np.abs(E).max())
     assert np.abs(r.volume - r.volume[0]).max() < 50 * EPS * r.volume[0] * math.sqrt(r.t.size)
     assert r.volume[0] == pytest.approx(20.0, rel=1e-14)
+    if boundary == "periodic":  # no wall: the total momentum (zero at rest) is conserved to round-off
+        assert abs(_momentum(r)) < 1e-13 * 20.0
+
+
+def _momentum(r):
+    """dz sum_j Abar_j v_j of the final state (periodic faces: face j between cells j-1 and j)."""
+    A = r.h ** 2
+    return float(np.sum(0.5 * (np.roll(A, 1) + A) * r.v) * r.params["length"] / A.size)
+
+
+def test_periodic_momentum_conserved_and_steady_without_drift(nh50):
+    """Issue 8 item 11: from a random perturbation the scheme used to create a uniform drift
+    (momentum -2.8e-4 at t = 300, decaying so slowly that "steady" came at t = 38 676, triggered by
+    the drift).  With the momentum restored each step it stays at round-off, the pattern stops, and
+    the state reached is the symmetric one-wavelength pattern: the same h_max as a mode-1 start."""
+    L = nh50.fastest_mode(1.0).wavelength
+    kw = dict(Oh=1.0, length=L, n=128, amplitude=0.01, output=None, progress=False)
+    r = nh50.evolve(seed=1, t_end=300.0, **kw)
+    assert abs(_momentum(r)) < 1e-12 * L
+    assert r.status == "steady" and r.t[-1] < 300.0
+    sym = nh50.evolve(mode=1, t_end=300.0, **kw)
+    assert sym.status == "steady"
+    # a mirror-symmetric start stays symmetric: h(z_i) = h(z_{N-1-i}) about z = 0 (cells at (i+1/2) dz)
+    assert np.abs(sym.h - sym.h[::-1]).max() < 1e-12
+    # the same discrete steady state up to a translation (not a whole number of cells): the bead
+    # tops, interpolated (a parabola through the largest cell value and its neighbours, not the
+    # largest grid value), agree to the O(dz^2) discretisation error; the continuum top is 2.02760
+    assert _top(r.h) == pytest.approx(_top(sym.h), abs=3e-6)  # measured 3.0e-7
+    assert _top(sym.h) == pytest.approx(2.0275981712, abs=4e-4)  # n = 128: 2.7e-4 (second order)
+
+
+def _top(h):
+    k = int(np.argmax(h))
+    a, b, c = h[k - 1], h[k], h[(k + 1) % h.size]
+    return float(b + (a - c) ** 2 / (8 * (2 * b - a - c)))
 
 
 def test_paper_boundary_conditions(nh50):

@@ -402,6 +402,36 @@ def cb_diagnostics(yp, outp, wp, iwp):
     return 1
 
 
+@nb.cfunc(PROBLEM_SIGNATURE, cache=True)
+def cb_project(yp, ynp, wp, iwp):
+    # Periodic domains: restore the total momentum dz sum_j Abar_j v_j of the last accepted state
+    # (Abar_j = (A_{j-1} + A_j)/2, the face areas of the kinetic energy K_d).  The semi-discrete
+    # scheme conserves it only to O(dz^2) (the pressure force Abar_j (pbar_j - pbar_{j-1}) does
+    # not telescope), which left a uniform drift that never decayed.  The correction is the
+    # orthogonal projection in the kinetic-energy metric onto {P = P_n}: a uniform shift of v, which
+    # does no work on a thread at rest in the mean (it lowers K_d).  No-op for the "paper" domain
+    # (its wall takes momentum).
+    AB, N, nv, bc, kl, ku, kt, pos, rows, cols, par, ab, vals, PD, s1, s2 = _unpack(wp, iwp)
+    if bc != 0:
+        return 1
+    n = N + nv
+    y = nb.carray(yp, (n,))
+    yn = nb.carray(ynp, (n,))
+    S = 0.0
+    P = 0.0
+    Pn = 0.0
+    for j in range(N):
+        jm = j - 1 if j > 0 else N - 1
+        a = 0.5 * (y[jm] + y[j])
+        S += a
+        P += a * y[N + j]
+        Pn += 0.5 * (yn[jm] + yn[j]) * yn[N + j]
+    c = (P - Pn) / S
+    for j in range(N):
+        y[N + j] -= c
+    return 1
+
+
 # --------------------------------------------------------------------------- the problem object
 class SlenderDynamics:
     r"""Grid, unknowns and operators of the semi-discrete slender equations on one domain.
@@ -530,6 +560,6 @@ class SlenderDynamics:
         return w, iw
 
     @staticmethod
-    def callbacks() -> tuple[int, int, int, int]:
-        """Addresses of the compiled callbacks (rhs, factor, solve, diagnostics)."""
-        return cb_rhs.address, cb_factor.address, cb_solve.address, cb_diagnostics.address
+    def callbacks() -> tuple[int, int, int, int, int]:
+        """Addresses of the compiled callbacks (rhs, factor, solve, diagnostics, project)."""
+        return cb_rhs.address, cb_factor.address, cb_solve.address, cb_diagnostics.address, cb_project.address

@@ -32,7 +32,12 @@ Problem callbacks (``f(y, out, w, iw) -> int``; ``w``, ``iw`` the problem's own 
 * ``rhs``: ``out = f(y)``; returns 1, or 0 if ``y`` is outside the domain of the equations;
 * ``factor``: factor :math:`cM - J(y)` with :math:`c` = ``out[0]``; returns 1, or 0 on failure;
 * ``solve``: solve with that factorisation in place (``y`` is ``out``); returns 1;
-* ``diagnostics``: ``out`` = one row of the problem's diagnostics (energies, volume, ...).
+* ``diagnostics``: ``out`` = one row of the problem's diagnostics (energies, volume, ...);
+* ``project``: called on each converged step with ``y`` the new state and ``out`` the last
+  accepted one (read only): restores in ``y``, in place, the invariants that the continuous problem
+  conserves and the semi-discrete scheme does not exactly (the total momentum of a periodic
+  slender thread); a no-op where there are none.  Returns 1.  This is manifold projection (Hairer,
+  Lubich & Wanner, *Geometric Numerical Integration*, IV.4): it keeps the order of the scheme.
 
 State (updated in place, all numbers so it checkpoints exactly): ``yn``, ``ym1``, ``yJ``;
 ``tinfo = [t_n, t_{n-1}, next h, c_J (0: none)]``;
@@ -147,7 +152,7 @@ def copy_into(src, dst):
 
 
 # ------------------------------------------------------------------ the controller
-def advance(rhs, factor, solve, diagnostics, w, iw, md, smask, corr_mask, yn, ym1, yJ, tinfo, iinfo,
+def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, corr_mask, yn, ym1, yJ, tinfo, iinfo,
             t_end, t_snap, max_steps, rtol, atol, dt_fixed, steady_tol, newton_tol, diag_out):
     """Advance by accepted steps (see the module docstring).
 
@@ -269,6 +274,7 @@ def advance(rhs, factor, solve, diagnostics, w, iw, md, smask, corr_mask, yn, ym
                 for k in range(n):
                     if corr_mask[k] != 0:
                         y[k] -= corr
+            pcall(project, y, yn, w, iw)
             converged = pcall(rhs, y, fy, w, iw) != 0
         if not converged:
             if not fresh:
