@@ -375,6 +375,11 @@ def test_evolve_bad_input(nh50, tmp_path):
         nh50.evolve(Oh=-1.0, length=10.0, output=None, t_end=1.0)
     with pytest.raises(ValueError, match="length"):
         nh50.evolve(Oh=1.0, length=0.0, output=None, t_end=1.0)
+    with pytest.raises(ValueError, match=r"length=1e-300 .* admissible range"):  # was "h^2 <= 0"
+        nh50.evolve(Oh=1.0, length=1e-300, n=32, output=None, t_end=1.0)
+    for kw in ({"snapshot_dt": -1.0}, {"newton_tol": -1.0}, {"n": 10.5}):
+        with pytest.raises(ValueError, match=next(iter(kw))):
+            nh50.evolve(Oh=1.0, length=10.0, output=None, t_end=1.0, **{"n": 16, **kw})
     with pytest.raises(ValueError, match="too coarse"):
         nh50.evolve(Oh=1.0, length=10.0, n=16, mode=4, output=None, t_end=1.0)
     with pytest.raises(ValueError, match="boundary"):

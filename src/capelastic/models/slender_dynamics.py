@@ -461,8 +461,12 @@ class SlenderDynamics:
         self.bc = 0 if boundary == "periodic" else 1
         self.nv = N if self.bc == 0 else N + 1
         self.dz = length / N
-        if not self.dz > 0:
-            raise ValueError(f"length={length!r} / n={n} gives a zero cell size")
+        # the stencils divide by up to dz^3 (the Jacobian of the curvature): beyond that the
+        # operators are not finite numbers
+        dz_min = np.finfo(float).tiny ** (1 / 3) * 1e3
+        if not self.dz > dz_min:
+            raise ValueError(f"length={length!r} with n={n} cells gives a cell size {self.dz:.3g} outside the "
+                             f"admissible range length/n > {dz_min:.1e} (the discrete operators overflow)")
         self.hB = model.base_radius
         self.AB = self.hB ** 2
         self.Oh = float(Oh)
