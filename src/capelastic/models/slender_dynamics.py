@@ -165,7 +165,18 @@ def _faces(j, N, bc):
 
 @nb.njit(cache=True)
 def rhs(y, f, N, nv, bc, AB, kt, par, PD):
-    """f = dy/dt of the semi-discrete equations; False if some A <= 0 or a value is not finite."""
+    """f = dy/dt of the semi-discrete equations (periodic: with the momentum multiplier of
+    :func:`conserve_momentum`); False if some A <= 0 or a value is not finite."""
+    if not rhs_plain(y, f, N, nv, bc, AB, kt, par, PD):
+        return False
+    if bc == 0:
+        conserve_momentum(y, f, N)
+    return True
+
+
+@nb.njit(cache=True)
+def rhs_plain(y, f, N, nv, bc, AB, kt, par, PD):
+    """The finite-volume right-hand side without the momentum multiplier."""
     if not pressures(y, N, bc, AB, kt, par, PD, False):
         return False
     dz = par[par.size - 2]
@@ -186,6 +197,36 @@ def rhs(y, f, N, nv, bc, AB, kt, par, PD):
         if not math.isfinite(f[k]):
             return False
     return True
+
+
+@nb.njit(cache=True)
+def momentum_rate(y, f, N):
+    """(dP/dt, S) on a periodic domain: P = sum_j Abar_j v_j (per dz), S = sum_j Abar_j."""
+    S = 0.0
+    dP = 0.0
+    for j in range(N):
+        jm = j - 1 if j > 0 else N - 1
+        S += 0.5 * (y[jm] + y[j])
+        dP += 0.5 * (f[jm] + f[j]) * y[N + j] + 0.5 * (y[jm] + y[j]) * f[N + j]
+    return dP, S
+
+
+@nb.njit(cache=True)
+def conserve_momentum(y, f, N):
+    """Periodic domains: add the uniform acceleration lambda = -(dP/dt)/S that makes the
+    semi-discrete total momentum exactly constant.
+
+    The face-area-weighted pressure force does not telescope, so the plain scheme changes
+    P = dz sum_j Abar_j v_j at O(dz^2); from a random start this left a uniform drift that never
+    decayed.  lambda is the Lagrange multiplier of the momentum invariant in the kinetic-energy
+    metric (a uniform force): it does no work when P = 0 (the energy law stays exact for a thread at
+    rest in the mean) and vanishes on every non-uniform Fourier mode of the linearisation about the
+    cylinder (the spectrum is unchanged).  The Jacobian leaves out its O(dz^2) rank-one part
+    (simplified Newton)."""
+    dP, S = momentum_rate(y, f, N)
+    lam = -dP / S
+    for j in range(N):
+        f[N + j] += lam
 
 
 @nb.njit(cache=True)
@@ -413,7 +454,7 @@ def cb_project(yp, ynp, wp, iwp):
     # (its wall takes momentum).
     AB, N, nv, bc, kl, ku, kt, pos, rows, cols, par, ab, vals, PD, s1, s2 = _unpack(wp, iwp)
     if bc != 0:
-        return 1
+        return 0
     n = N + nv
     y = nb.carray(yp, (n,))
     yn = nb.carray(ynp, (n,))
@@ -527,11 +568,38 @@ class SlenderDynamics:
             raise ValueError("state outside the domain of the equations (h^2 <= 0)")
         return rows[:nnz], cols[:nnz], vals[:nnz]
 
-    def jacobian_dense(self, y, Oh=None) -> np.ndarray:
+    def jacobian_dense(self, y, Oh=None, *, momentum: bool = True) -> np.ndarray:
+        """The exact Jacobian of :meth:`rhs` (dense).  ``jacobian_coo`` (the banded Newton matrix
+        of the time stepper) leaves out the rank-one part of the periodic momentum multiplier,
+        ``1_v (grad lambda)^T`` with :math:`\lambda = -\dot P/S`, which is O(dz^2); it is added here
+        unless ``momentum=False``."""
         r, c, v = self.jacobian_coo(y, Oh)
         J = np.zeros((self.n, self.n))
         np.add.at(J, (r, c), v)
+        if momentum and self.bc == 0:
+            J += self._momentum_rank_one(np.asarray(y, float), J, Oh)
         return J
+
+    def _momentum_rank_one(self, y, J0, Oh):
+        N = self.N
+        f0 = np.zeros(self.n)
+        rhs_plain(np.ascontiguousarray(y), f0, N, self.nv, self.bc, self.AB, self.kt, self.parx(Oh), self._PD)
+        A, v = y[:N], y[N:]
+        jm = np.roll(np.arange(N), 1)
+        Abar = 0.5 * (A[jm] + A)
+        S = Abar.sum()
+        dP = np.sum(0.5 * (f0[jm] + f0[:N]) * v + Abar * f0[N:])
+        # gradient of dP = sum_j (f0_A[j-1] + f0_A[j])/2 v_j + Abar_j f0_v[j] and of S
+        g = (0.5 * (J0[jm] + J0[:N]) * v[:, None]).sum(axis=0) + (Abar[:, None] * J0[N:]).sum(axis=0)
+        g[N:] += 0.5 * (f0[jm] + f0[:N])
+        fv = f0[N:]
+        g[:N] += 0.5 * (fv + fv[(np.arange(N) + 1) % N])  # d Abar_j / d A_i = 1/2 for j = i, i + 1
+        gS = np.zeros(self.n)
+        gS[:N] = 1.0
+        glam = -g / S + dP / S**2 * gS
+        out = np.zeros((self.n, self.n))
+        out[N:] = glam[None, :]
+        return out
 
     def diagnostics(self, y, Oh=None) -> np.ndarray:
         out = np.zeros(5)

@@ -33,10 +33,11 @@ Problem callbacks (``f(y, out, w, iw) -> int``; ``w``, ``iw`` the problem's own 
 * ``factor``: factor :math:`cM - J(y)` with :math:`c` = ``out[0]``; returns 1, or 0 on failure;
 * ``solve``: solve with that factorisation in place (``y`` is ``out``); returns 1;
 * ``diagnostics``: ``out`` = one row of the problem's diagnostics (energies, volume, ...);
-* ``project``: called on each converged step with ``y`` the new state and ``out`` the last
-  accepted one (read only): restores in ``y``, in place, the invariants that the continuous problem
+* ``project``: called on each accepted step (after its error estimate) with ``y`` the new state
+  and ``out`` the last accepted one (read only): restores in ``y``, in place, the invariants that the continuous problem
   conserves and the semi-discrete scheme does not exactly (the total momentum of a periodic
-  slender thread); a no-op where there are none.  Returns 1.  This is manifold projection (Hairer,
+  slender thread).  Returns 1 if it changed ``y`` (f is then evaluated again), 0 if not (a
+  problem without such invariants, or a domain where they do not hold).  This is manifold projection (Hairer,
   Lubich & Wanner, *Geometric Numerical Integration*, IV.4): it keeps the order of the scheme.
 
 State (updated in place, all numbers so it checkpoints exactly): ``yn``, ``ym1``, ``yJ``;
@@ -274,7 +275,6 @@ def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, corr_mas
                 for k in range(n):
                     if corr_mask[k] != 0:
                         y[k] -= corr
-            pcall(project, y, yn, w, iw)
             converged = pcall(rhs, y, fy, w, iw) != 0
         if not converged:
             if not fresh:
@@ -298,7 +298,14 @@ def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, corr_mas
             fac = 0.2 if not math.isfinite(err) else max(0.2, 0.9 * err ** (-1.0 / (order + 1.0)))
             tinfo[2] = h * min(fac, 0.9)
             continue
-        # accept
+        # accept; then restore the invariants (after the error estimate: the projection moves y by
+        # about the scheme's O(dt dz^2) defect, which is not a time-discretisation error and would
+        # otherwise throttle the step size -- measured: 20x more steps)
+        if pcall(project, y, yn, w, iw) != 0 and pcall(rhs, y, fy, w, iw) == 0:
+            tinfo[2] = 0.25 * h
+            tinfo[3] = 0.0
+            iinfo[2] += 1
+            continue
         copy_into(yn, ym1)
         copy_into(y, yn)
         copy_into(fy, fn)
