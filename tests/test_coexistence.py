@@ -195,3 +195,239 @@ def test_model_from_composed_energy_equals_the_shorthand():
     assert (a.h1, a.h2, a.pbar, a.Tbar) == (b.h1, b.h2, b.pbar, b.Tbar)
     with pytest.raises(ValueError, match="ElasticEnergy"):
         ce.SlenderModel(ce.SurfaceEnergy() + ce.ElasticEnergy(mat) + ce.ElasticEnergy(mat), alpha=40.0)
+
+
+# ----------------------------------------------------------------------------------------------------
+# Independent 50-digit references (mpmath, from the formulas of docs/slender.md): w(h) = h^2 W(x) with
+# x = I1 - 3 = h^-4 + 2 h^2 - 3 along the slender deformation, P = 1/h + w'/(2 h alpha) + 3/(2 alpha),
+# T_u = h + (w - h w'/2)/alpha, and the pair as the root of the divided differences
+# (P(h2) - P(h1))/(h2 - h1) = 0, (T_u(h2) - T_u(h1))/(h2 - h1) = 0 (no trivial root h1 = h2).
+import mpmath as mp  # noqa: E402
+
+
+def _mp_uniform(W, dW, alpha):
+    a = mp.mpf(alpha)
+
+    def wwp(h):
+        x = h**-4 + 2 * h**2 - 3
+        return h**2 * W(x), 2 * h * W(x) + h**2 * dW(x) * (4 * h - 4 / h**5)
+
+    def P(h):
+        return 1 / h + wwp(h)[1] / (2 * h * a) + 3 / (2 * a)
+
+    def T(h):
+        w, wp = wwp(h)
+        return h + (w - h * wp / 2) / a
+
+    return P, T
+
+
+def mp_pair(W, dW, alpha, guess, dps=50):
+    """The equal-area pair at ``dps`` digits from a guess; its residuals are checked to dps - 10 digits."""
+    with mp.workdps(dps):
+        P, T = _mp_uniform(W, dW, alpha)
+        h1, h2 = mp.findroot(lambda a, b: [(P(b) - P(a)) / (b - a), (T(b) - T(a)) / (b - a)],
+                             (mp.mpf(guess[0]), mp.mpf(guess[1])))
+        assert h2 - h1 > mp.mpf(10) ** -12
+        steep = 1 + abs(mp.diff(P, h1)) * h1  # next to a locking radius P is steep at the thread
+        assert abs((P(h2) - P(h1)) / (h2 - h1)) < mp.mpf(10) ** -(dps - 10) * steep
+        assert abs((T(h2) - T(h1)) / (h2 - h1)) < mp.mpf(10) ** -(dps - 10) * steep
+        return h1, h2
+
+
+def _rel(x, ref):
+    return float(abs(mp.mpf(x) - ref) / ref)
+
+
+# the laws of issue 8 (item 3), written without domain(): the admissible radii are found from the kernels
+@attrs.define(frozen=True)
+class GentLog(ce.Material):
+    """Gent with sympy's log and no domain(): W = -Jm/2 log(1 - (I1 - 3)/Jm)."""
+
+    Jm: float = 10.0
+
+    def strain_energy(self, I1, I2, Jm):
+        return -Jm / 2 * sp.log(1 - (I1 - 3) / Jm)
+
+
+@attrs.define(frozen=True)
+class SqrtLock(ce.Material):
+    """Square-root locking, no domain(): W = Jm (1 - sqrt(1 - (I1 - 3)/Jm))."""
+
+    Jm: float = 10.0
+
+    def strain_energy(self, I1, I2, Jm):
+        return Jm * (1 - sp.sqrt(1 - (I1 - 3) / Jm))
+
+
+@attrs.define(frozen=True)
+class PoleLock(ce.Material):
+    """A pole at I1 - 3 = Jm, no domain(): W = x/2 + c/(Jm - x) - c/Jm - c x/Jm^2 (W'(0) = 1/2)."""
+
+    Jm: float = 10.0
+    c: float = 1.0
+
+    def strain_energy(self, I1, I2, Jm, c):
+        x = I1 - 3
+        return x / 2 + c / (Jm - x) - c / Jm - c * x / Jm**2
+
+
+@attrs.define(frozen=True)
+class PoleLockD(PoleLock):
+    """The same law with its domain() declared."""
+
+    def domain(self, I1, I2, Jm, c):
+        return Jm - (I1 - 3)
+
+
+_J = mp.mpf(10)
+_LAWS = {
+    "gentlog": (GentLog(), lambda x: -_J / 2 * mp.log(1 - x / _J), lambda x: 1 / (2 * (1 - x / _J))),
+    "sqrt": (SqrtLock(), lambda x: _J * (1 - mp.sqrt(1 - x / _J)), lambda x: 1 / (2 * mp.sqrt(1 - x / _J))),
+    "pole": (PoleLock(), lambda x: x / 2 + 1 / (_J - x) - 1 / _J - x / _J**2,
+             lambda x: mp.mpf(1) / 2 + 1 / (_J - x) ** 2 - 1 / _J**2),
+    "poled": (PoleLockD(), lambda x: x / 2 + 1 / (_J - x) - 1 / _J - x / _J**2,
+              lambda x: mp.mpf(1) / 2 + 1 / (_J - x) ** 2 - 1 / _J**2),
+}
+
+
+@pytest.mark.parametrize("law, alpha, guess", [
+    ("gentlog", 38.0, (0.5615, 2.090)), ("gentlog", 50.0, (0.5544, 2.175)), ("gentlog", 100.0, (0.5434, 2.336)),
+    ("sqrt", 20.0, (0.556, 1.983)), ("pole", 50.0, (0.5404, 2.420)), ("poled", 50.0, (0.5404, 2.420)),
+    ("pole", 20.0, (0.546, 2.30)), ("poled", 100.0, (0.5377, 2.469))])
+def test_laws_without_domain_reach_their_locking_radii(law, alpha, guess):
+    mat, W, dW = _LAWS[law]
+    m = ce.SlenderModel(mat, alpha=alpha)
+    r = m.coexistence()
+    ref = mp_pair(W, dW, alpha, guess)
+    e = max(_rel(r.h1, ref[0]), _rel(r.h2, ref[1]))
+    assert e < 1e-10
+    assert e <= ce.solvers.slender.coexistence.coexistence_error_estimate(m)
+    # the scan range is the open set where the kernels are finite, to round-off: the locking radii
+    # I1 - 3 = Jm (h^-4 + 2 h^2 - 3 = 10), with no margin
+    lo, hi = m.scan_range()
+    with mp.workdps(40):
+        lock = [mp.findroot(lambda h: h**-4 + 2 * h**2 - 3 - 10, g) for g in (0.53, 2.55)]
+    tol = 1e-13 if law in ("gentlog", "sqrt") else 1e-6  # the pole's rational kernel is inf within 1e-7 of it
+    assert _rel(lo, lock[0]) < tol and _rel(hi, lock[1]) < tol
+    assert lo > lock[0] and hi < lock[1]
+
+
+def test_gent_log_matches_the_library_gent():
+    for alpha in (38.0, 50.0, 100.0):
+        a = ce.SlenderModel(GentLog(), alpha=alpha).coexistence()
+        b = ce.SlenderModel(ce.Gent(Jm=10.0), alpha=alpha).coexistence()
+        assert a.h1 == pytest.approx(b.h1, rel=1e-12) and a.h2 == pytest.approx(b.h2, rel=1e-12)
+
+
+# ---------------------------------------------------------------------------------- near the critical point
+def _nh_mp_pair(alpha):
+    """Neo-Hookean: the divided differences in closed form (no cancellation at any gap), 50 digits,
+    started from the critical-point asymptotes m = h_c, d = sqrt(6 (alpha - alpha_c)/alpha_s''(h_c))."""
+    with mp.workdps(50):
+        a = mp.mpf(alpha)
+
+        def f(x, y):
+            s, q = x + y, x * x + y * y
+            return [-1 / (x * y) + s * (2 + q / (2 * x**4 * y**4)) / a, 1 - s * (1 / (x * x * y * y) + q) / a]
+
+        hc = mp.mpf(2) ** (-mp.mpf(1) / 6)
+        d = mp.sqrt(6 * (a - mp.sqrt(32)) / (24 / hc**5 + 24 * hc))
+        h1, h2 = mp.findroot(f, (hc - d, hc + d))
+        assert h2 - h1 > d / 2
+        assert abs(nh_P(h1, a) - nh_P(h2, a)) < mp.mpf(10) ** -45 and abs(nh_T(h1, a) - nh_T(h2, a)) < mp.mpf(10) ** -45
+        return h1, h2
+
+
+@pytest.mark.parametrize("d", [3e-2, 1.0001e-2, 0.9999e-2, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9])
+def test_near_critical_pair_neo_hookean_to_1e_10(d):
+    from capelastic.solvers.slender.coexistence import coexistence_error_estimate
+
+    alpha = math.sqrt(32) * (1 + d)
+    m = ce.SlenderModel(ce.NeoHookean(), alpha=alpha)
+    r = m.coexistence()
+    ref = _nh_mp_pair(alpha)
+    e1, e2 = _rel(r.h1, ref[0]), _rel(r.h2, ref[1])
+    est = coexistence_error_estimate(m)
+    assert est == r.error_estimate and r.tolerance == 1e-10  # carried by the result
+    assert max(e1, e2) < 1e-10
+    assert max(e1, e2) <= est <= 1e-10  # the estimate bounds the error and meets the tolerance
+    assert r.pbar == pytest.approx(float(nh_P(ref[0], mp.mpf(alpha))), rel=1e-13)
+    assert r.Tbar == pytest.approx(float(nh_T(ref[0], mp.mpf(alpha))), rel=1e-13)
+    # the gap itself is resolved: relative error of h2 - h1
+    gap = ref[1] - ref[0]
+    assert float(abs((r.h2 - r.h1) - gap) / gap) < 1e-5
+
+
+@pytest.mark.parametrize("d", [1e-13, 1e-14, 1e-15])
+def test_near_critical_unresolvable_pair_is_a_clear_error(d):
+    alpha = math.sqrt(32) * (1 + d)
+    with pytest.raises(ce.ConvergenceError, match=r"too close to the critical point alpha_c = 5\.6568.*alpha/alpha_c - 1 = "
+                       r".*resolvable only to a relative") as e:
+        ce.SlenderModel(ce.NeoHookean(), alpha=alpha).coexistence()
+    assert e.value.diagnostics["error_estimate"] > 1e-10
+
+
+def test_near_critical_looser_tolerance_and_its_honesty():
+    from capelastic.solvers.slender.coexistence import coexistence_error_estimate
+
+    for d in (1e-11, 1e-12, 1e-13):
+        alpha = math.sqrt(32) * (1 + d)
+        m = ce.SlenderModel(ce.NeoHookean(), alpha=alpha)
+        r = m.coexistence(tol=1e-7)
+        ref = _nh_mp_pair(alpha)
+        assert max(_rel(r.h1, ref[0]), _rel(r.h2, ref[1])) <= coexistence_error_estimate(m, tol=1e-7) <= 1e-7
+    with pytest.raises(ValueError, match="tol"):
+        ce.SlenderModel(ce.NeoHookean(), alpha=10.0).coexistence(tol=0.0)
+
+
+@pytest.mark.parametrize("material, W, dW", [
+    (ce.Gent(Jm=10.0), lambda x: -_J / 2 * mp.log(1 - x / _J), lambda x: 1 / (2 * (1 - x / _J))),
+    (Yeoh2(0.05), lambda x: x / 2 + mp.mpf("0.05") * x**2, lambda x: mp.mpf(1) / 2 + mp.mpf("0.1") * x),
+    (PoleLock(), _LAWS["pole"][1], _LAWS["pole"][2])])
+@pytest.mark.parametrize("d", [1e-3, 1e-6, 1e-8])
+def test_near_critical_pair_other_laws(material, W, dW, d):
+    from capelastic.solvers.slender.coexistence import coexistence_error_estimate
+
+    cp = ce.critical_point(material)
+    alpha = cp.alpha_c * (1 + d)
+    m = ce.SlenderModel(material, alpha=alpha)
+    # the pole law's kernels (a cancelled rational function) carry ~10x the rounding noise of the others:
+    # at d = 1e-8 its pair is resolvable to ~1e-10 only, which the estimate says (asked for 1e-8 there)
+    tol = 1e-8 if isinstance(material, PoleLock) and d < 1e-7 else 1e-10
+    r = m.coexistence(tol=tol)
+    ref = mp_pair(W, dW, alpha, (r.h1, r.h2))  # Newton at 50 digits on the divided differences
+    e = max(_rel(r.h1, ref[0]), _rel(r.h2, ref[1]))
+    assert e < 1e-10 and e <= coexistence_error_estimate(m, tol=tol) <= tol
+
+
+@attrs.define(frozen=True)
+class Bump(ce.Material):
+    """A dip in the stiffness at I1 - 3 = x0: W = x/2 + f(x) - f(0) - f'(0) x, f = a s^2 exp(-((x - x0)/s)^2)."""
+
+    a: float = -0.005
+    x0: float = 5.0
+    s: float = 1.0
+
+    def strain_energy(self, I1, I2, a, x0, s):
+        y = sp.Symbol("y")
+        f = a * s**2 * sp.exp(-((y - x0) / s) ** 2)
+        return (I1 - 3) / 2 + (f.subs(y, I1 - 3) - f.subs(y, 0) - sp.diff(f, y).subs(y, 0) * (I1 - 3))
+
+
+def test_pressure_not_monotone_on_a_branch_is_refused_with_the_radii():
+    # alpha_s dips below alpha = 10 again beyond the spinodal radius h_s1 (at h ~ 0.59): the thread branch of
+    # P is not monotone, so the equal-area pair is not a coexistence of two stable cylinders
+    m = ce.SlenderModel(Bump(), alpha=10.0)
+    with pytest.raises(ce.NoSolutionError, match=r"P\(h\) is not monotone on the thread branch .* between the spinodal "
+                       r"radius 0\.62.* and h = 0\.47.*alpha_s\(0\.5"):
+        m.coexistence()
+    hs1, hs2 = m.spinodal_radii()
+    assert m.spinodal(hs1) == pytest.approx(10.0, rel=1e-12) and m.spinodal(hs2) == pytest.approx(10.0, rel=1e-12)
+    # first crossings: alpha_s < alpha on the grid between them
+    assert np.all(m.spinodal(np.linspace(hs1, hs2, 200)[1:-1]) < 10.0)
+
+
+def test_spinodal_minimum_below_zero_is_a_clear_error():
+    with pytest.raises(ce.NoSolutionError, match=r"unstable at every alpha"):
+        ce.critical_point(Bump(a=-0.04))

@@ -52,6 +52,36 @@ g_ = sp.Symbol("g", real=True)
 
 #: Bounds of the radius range explored by scans (outside: no thread of interest).
 H_MIN, H_MAX = 1e-6, 1e12
+#: Kernels whose finiteness bounds :meth:`SlenderModel.scan_range` (all that the uniform solvers evaluate).
+_SCAN_KERNELS = ("P", "dP", "Tu", "alpha_s", "dalpha_s")
+#: Grid ratio of the outward walk that brackets an edge, and the relative width the bisection ends at.
+_EDGE_STEP, _EDGE_RTOL = 1.01, 1e-15
+
+
+def _edge(ok_vec, end: float) -> float:
+    """Walking from h = 1 toward ``end`` on a geometric grid (ratio ``_EDGE_STEP``), the first radius where
+    ``ok_vec`` fails is bracketed and the bracket bisected (geometric midpoints) until it is at relative
+    ``_EDGE_RTOL``; returns its end where ``ok_vec`` holds (``end`` itself if it holds on the whole walk).
+    ``ok_vec``: array of radii -> array of bool."""
+    n = int(math.ceil(abs(math.log(end)) / math.log(_EDGE_STEP))) + 1
+    grid = np.geomspace(1.0, end, n)[1:]  # h = 1 itself left out: a removable 0/0 of a kernel there is no edge
+    good = np.asarray(ok_vec(grid), dtype=bool)
+    if good.all():
+        return float(end)
+    i = int(np.argmin(good))
+    if i == 0:
+        raise AdmissibilityError(f"the uniform-state kernels are not defined next to the reference radius h = 1 "
+                                 f"(at h = {grid[0]:.6g})")
+    a, b = float(grid[i - 1]), float(grid[i])  # ok(a), not ok(b)
+    while abs(b / a - 1.0) > _EDGE_RTOL:
+        c = math.sqrt(a) * math.sqrt(b)
+        if c == a or c == b:
+            break
+        if bool(np.asarray(ok_vec(np.array([c])))[0]):
+            a = c
+        else:
+            b = c
+    return a
 
 
 class SlenderPhysics(Physics):
@@ -340,43 +370,100 @@ class SlenderModel(Model):
     # ------------------------------------------------------------------ admissibility
     def admissible_range(self) -> tuple[float, float]:
         """Interval of radii (h_lo, h_hi) inside the material's domain (e.g. Gent locking); alpha-
-        independent, computed once per material."""
+        independent, computed once per material.
+
+        Each edge is the first radius, walking out from the reference h = 1, where the domain
+        function g(h) = domain(I1(h), I2(h)) stops being positive, located by bisection to round-off:
+        the returned radii are admissible (g > 0 there) and within a relative 1e-15 of a radius that
+        is not.  Without a ``domain()`` the range is (H_MIN, H_MAX).
+        """
         cache = self.physics.__dict__.setdefault("_ranges", {})
         key = tuple(self.par[1:])
         if key not in cache:
-            from scipy.optimize import brentq
-
             k = self.kernels("uniform")
-            g = lambda x: k.g(x, self.par)  # noqa: E731
-            lo, hi = H_MIN, H_MAX
-            if g(1.0) <= 0:
-                raise AdmissibilityError("the reference state is outside the material's domain")
-            if not g(lo) > 0:
-                lo = brentq(lambda s: g(math.exp(s)), math.log(lo), 0.0, xtol=1e-15, rtol=1e-15)
-                lo = math.exp(lo) * (1 + 1e-14)
-            if not g(hi) > 0:
-                hi = brentq(lambda s: g(math.exp(s)), 0.0, math.log(hi), xtol=1e-15, rtol=1e-15)
-                hi = math.exp(hi) * (1 - 1e-14)
-            cache[key] = (lo, hi)
+            par = self.par
+            if not k.g(1.0, par) > 0:
+                raise AdmissibilityError(f"the reference state h = 1 is outside the domain of {self.material!r} "
+                                         f"(g(1) = {k.g(1.0, par)!r})")
+
+            def ok_vec(x):
+                with np.errstate(all="ignore"):
+                    return np.atleast_1d(np.asarray(k.g(np.asarray(x, dtype=float), par))) > 0
+
+            cache[key] = (_edge(ok_vec, H_MIN), _edge(ok_vec, H_MAX))
         return cache[key]
 
     def scan_range(self) -> tuple[float, float]:
-        """Radii where the uniform-state kernels are finite: inside the material's domain (1e-10 in
-        from a locking radius, where W is infinite) and where W does not overflow (exponential laws)."""
+        """Radii (lo, hi) around the reference h = 1 where the uniform-state kernels are defined.
+
+        Walking out from h = 1 on a geometric grid (ratio 1.01) toward H_MIN and H_MAX, the first
+        radius is bracketed where any of the following fails, and the edge is then bisected on the
+        same test until the bracket is at relative 1e-15 (no margin): the material's ``domain()`` is
+        positive; every kernel the uniform solvers evaluate (P, P', T_u, alpha_s, alpha_s') is
+        finite; and every *singular factor* of the line energy keeps the sign it has at h = 1 (the
+        arguments of its logarithms, the bases of its negative or fractional powers: a pole or a
+        branch point such as Gent's log(1 - (I1 - 3)/Jm) or a 1/(Jm - I1 + 3) term, which a law
+        written without ``domain()`` locks at).  The singular factors are read from the sympy line
+        energy, so a pole across which the kernels are finite again is an edge too.
+        """
         cache = self.physics.__dict__.setdefault("_scan_ranges", {})
         key = tuple(self.par[1:])  # where W is finite does not depend on alpha
         if key not in cache:
-            lo, hi = self.admissible_range() if self.material.domain_expr() is not None else (H_MIN, H_MAX)
-            lo, hi = max(lo * (1 + 1e-10), H_MIN), min(hi * (1 - 1e-10), H_MAX)
             k = self.kernels("uniform")
-            ok = lambda x: all(math.isfinite(f(x, self.par)) for f in (k.alpha_s, k.P, k.Tu))  # noqa: E731
-            if not ok(lo):
-                grid = np.geomspace(lo, 1.0, 200)
-                lo = grid[np.argmax([ok(x) for x in grid])] * 1.05
-            if not ok(hi):
-                grid = np.geomspace(hi, 1.0, 200)
-                hi = grid[np.argmax([ok(x) for x in grid])] / 1.05
-            cache[key] = (float(lo), float(hi))
+            par = self.par
+            fs = [getattr(k, n) for n in _SCAN_KERNELS]
+            if self.material.domain_expr() is not None:
+                fs.append(lambda x, p: np.where(np.asarray(k.g(x, p)) > 0, 1.0, np.nan))
+            guards = self._singular_factors()
+
+            def ok_vec(x):
+                x = np.atleast_1d(np.asarray(x, dtype=float))
+                with np.errstate(all="ignore"):
+                    good = np.ones(x.shape, dtype=bool)
+                    for f in fs:
+                        good &= np.isfinite(f(x, par))
+                    for sgn, g in guards:
+                        good &= sgn * np.asarray(g(x), dtype=float) > 0
+                return good
+
+            cache[key] = (_edge(ok_vec, H_MIN), _edge(ok_vec, H_MAX))
+        return cache[key]
+
+    def _singular_factors(self) -> list:
+        """[(sign at h = 1, numpy function of h)] for the arguments of the logarithms and the bases of the
+        negative or fractional powers in the line energy and the surface density (parameters
+        substituted); factors that vanish at h = 1 (e.g. (I1 - 3)^(3/2)) or are powers of h are left out."""
+        cache = self.physics.__dict__.setdefault("_singular", {})
+        key = tuple(self.par[1:])
+        if key not in cache:
+            ph = self.physics
+            exprs = [ph.w_expr, ph.surface_expr.subs(hp, 0)]
+            found = []
+            for e in exprs:
+                for node in sp.preorder_traversal(e):
+                    base = None
+                    if isinstance(node, sp.log):
+                        base = node.args[0]
+                    elif node.is_Pow:
+                        b, ex = node.as_base_exp()
+                        if not (ex.is_Integer and ex > 0):
+                            base = b
+                    if base is None or not base.has(h) or base.is_Pow and base.as_base_exp()[0] == h or base == h:
+                        continue
+                    if base not in found:
+                        found.append(base)
+            subs = dict(zip(self.par_symbols, (float(v) for v in self.par)))
+            out = []
+            for b in found:
+                b1 = sp.simplify(b.subs(h, 1))
+                if b1 == 0:
+                    continue
+                v1 = complex(b1.subs(subs))
+                if v1.imag != 0 or v1.real == 0 or not math.isfinite(v1.real):
+                    continue
+                f = sp.lambdify(h, b.subs(subs), "numpy")
+                out.append((1.0 if v1.real > 0 else -1.0, f))
+            cache[key] = out
         return cache[key]
 
     def check_radius(self, hv: float, what: str = "h") -> None:
@@ -386,7 +473,7 @@ class SlenderModel(Model):
                 raise AdmissibilityError(f"{what}={hv!r} must be a positive finite radius")
             return
         lo, hi = self.admissible_range()
-        if not (lo < hv < hi):
+        if not (lo <= hv <= hi):  # lo and hi are admissible (g > 0 there, to round-off from the edge)
             raise AdmissibilityError(
                 f"{what}={hv!r} is beyond the stretch limit of {self.material!r}: admissible radii "
                 f"{lo:.6g} < h < {hi:.6g} (axial stretch 1/h^2 between {hi**-2:.6g} and {lo**-2:.6g})"

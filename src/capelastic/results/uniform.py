@@ -24,6 +24,11 @@ class CoexistenceResult(Result):
     alpha : float
     spinodal : tuple
         (h_s1, h_s2), the radii where alpha_s(h) = alpha.
+    error_estimate : float
+        Forward-error estimate of h1 and h2 (relative): the kernels' measured rounding noise through
+        the conditioning of the equations solved; at most ``tolerance``.
+    tolerance : float
+        The relative accuracy the pair was asked for (``coexistence(tol=...)``).
     """
 
     KIND = "coexistence"
@@ -35,10 +40,13 @@ class CoexistenceResult(Result):
     Tbar: float
     alpha: float
     spinodal: tuple = (math.nan, math.nan)
+    error_estimate: float = math.nan
+    tolerance: float = math.nan
 
     def to_dict(self) -> dict:
         return {"alpha": self.alpha, "h1": self.h1, "h2": self.h2, "pbar": self.pbar, "Tbar": self.Tbar,
-                "spinodal": list(self.spinodal), "material": self.material.to_dict()}
+                "spinodal": list(self.spinodal), "error_estimate": self.error_estimate, "tolerance": self.tolerance,
+                "material": self.material.to_dict()}
 
 
 @attrs.define(eq=False, kw_only=True, frozen=True)
