@@ -307,7 +307,7 @@ def test_bad_input_names_parameter_value_and_range():
         m.growth_rate([0.3, 0.0], 1.0)
     with pytest.raises(ValueError, match=r"q=-1\.0.*0 < q"):
         exact_growth_rate(-1.0, 10.0, 1.0)
-    with pytest.raises(ValueError, match=r"n=3.*>= 4"):
+    with pytest.raises(ValueError, match=r"n=3.*4 <= n <= 400"):
         m.growth_rate(0.3, 1.0, n=3)
     with pytest.raises(ValueError, match=r"alpha=-2.*0 < alpha <= inf"):
         AxisymmetricModel(ce.NeoHookean(), -2)

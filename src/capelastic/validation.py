@@ -51,13 +51,41 @@ def check_range(name: str, value, lo=None, hi=None, *, lo_open=True, hi_open=Tru
     return v
 
 
-def check_integer(name: str, value, minimum: int, what: str = "") -> int:
-    """An integer parameter >= minimum; ValueError naming it, its value and the admissible range."""
+def check_integer(name: str, value, minimum: int, what: str = "", maximum: int | None = None) -> int:
+    """An integer parameter in [minimum, maximum]; ValueError naming it, its value and the range."""
     label = f"{name}={value!r}" + (f" ({what})" if what else "")
+    rng = f"an integer >= {minimum}" if maximum is None else f"an integer {minimum} <= {name} <= {maximum}"
     try:
         iv = int(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{label} must be an integer >= {minimum}") from None
-    if isinstance(value, bool) or iv != value or iv < minimum:
-        raise ValueError(f"{label} is outside the admissible range: an integer >= {minimum}")
+    except (TypeError, ValueError, OverflowError):
+        raise ValueError(f"{label} must be {rng}") from None
+    if isinstance(value, bool) or iv != value or iv < minimum or (maximum is not None and iv > maximum):
+        raise ValueError(f"{label} is outside the admissible range: {rng}")
     return iv
+
+
+def real_number(name: str, value) -> float:
+    """A real number (int or float, not bool, complex, None or a sequence) as a float; ValueError
+    naming the parameter otherwise.  NaN and inf pass: the caller checks the range."""
+    import numbers
+
+    import numpy as np
+
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.ndarray)) or \
+            (isinstance(value, np.ndarray) and (value.ndim != 0 or value.dtype.kind not in "iuf")):
+        raise ValueError(f"{name}={value!r} must be a real number")
+    return float(value)
+
+
+def real_array(name: str, value):
+    """Real numbers (a number or an array-like of them) as a float array; ValueError naming the
+    parameter for complex, boolean, None or non-numeric input."""
+    import numpy as np
+
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}={value!r} must be real numbers") from None
+    if a.dtype.kind not in "iuf":
+        raise ValueError(f"{name}={value!r} must be real numbers")
+    return a.astype(float)

@@ -79,10 +79,24 @@ def emit(args, obj: dict, text: str) -> None:
         sys.stdout.write(text.rstrip("\n") + "\n")
 
 
+class UsageError(Exception):
+    """A command line that argparse refuses (raised instead of argparse's exit, so that ``--json``
+    can still print its one JSON error object)."""
+
+    def __init__(self, parser, message):
+        super().__init__(message)
+        self.parser = parser
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(self, message)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .. import __version__
 
-    parser = argparse.ArgumentParser(prog="capelastic", description="Elastocapillary threads: the elastic Rayleigh-Plateau instability.")
+    parser = _Parser(prog="capelastic", description="Elastocapillary threads: the elastic Rayleigh-Plateau instability.")
     parser.add_argument("--version", action="version", version=f"capelastic {__version__}")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="log to stderr (-v info, -vv debug)")
     sub = parser.add_subparsers(dest="command", metavar="command")
@@ -102,7 +116,15 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        args = parser.parse_args(argv)
+    except UsageError as exc:
+        exc.parser.print_usage(sys.stderr)
+        sys.stderr.write(f"{exc.parser.prog}: error: {exc}\n")
+        if "--json" in argv:
+            sys.stdout.write(json.dumps({"error": "UsageError", "message": str(exc), "command": exc.parser.prog}) + "\n")
+        return 2
     level = logging.WARNING if args.verbose == 0 else (logging.INFO if args.verbose == 1 else logging.DEBUG)
     logging.basicConfig(level=level, stream=sys.stderr, format="%(name)s: %(message)s")
     if not getattr(args, "_run", None):
@@ -111,7 +133,7 @@ def main(argv=None) -> int:
     try:
         _check_paths(args)
         return int(args._run(args) or 0)
-    except (CapelasticError, ValueError, OSError) as exc:
+    except (CapelasticError, ValueError, OSError, MemoryError) as exc:
         # bad input, a solver's failure or a file that cannot be written: one line on stderr and,
         # with --json, one JSON error object on stdout (never a traceback)
         kind = type(exc).__name__

@@ -144,6 +144,10 @@ class Material:
 
     def validate(self) -> None:
         """Check normalisation: W(3, 3) = 0 and initial shear modulus 1 (to 1e-12)."""
+        from ..validation import real_number
+
+        for n in self.parameter_names:  # a number, before any law-specific check reads it
+            real_number(f"{type(self).__name__}: {n}", getattr(self, n))
         self.check_parameters()
         W0 = self.W(3.0, 3.0)
         if not abs(W0) < 1e-12:

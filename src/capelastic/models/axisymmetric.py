@@ -80,12 +80,20 @@ def check_alpha_axisym(alpha) -> float:
     return check_alpha(alpha, allow_inf=True)
 
 
+#: Largest axial wavenumber of the full linear stability (units 1/h0): a wavelength of 6e-4 h0, far
+#: below any continuum length; beyond it the branch continuation from small q costs minutes (q = 1e4:
+#: about a minute) for a number of no physical use.
+Q_MAX = 1e4
+
+
 def check_q(q) -> np.ndarray:
-    """Axial wavenumbers: finite, q > 0 (array)."""
-    qa = np.asarray(q, dtype=float)
-    bad = ~(np.isfinite(qa) & (qa > 0))
+    """Axial wavenumbers: real, 0 < q <= Q_MAX (array)."""
+    from ..validation import real_array
+
+    qa = real_array("q", q)
+    bad = ~(np.isfinite(qa) & (qa > 0) & (qa <= Q_MAX))
     if np.any(bad):
-        raise ValueError(f"q={float(qa[bad].ravel()[0])!r} is outside the admissible range 0 < q < inf")
+        raise ValueError(f"q={float(qa[bad].ravel()[0])!r} is outside the admissible range 0 < q <= {Q_MAX:g}")
     return qa
 
 

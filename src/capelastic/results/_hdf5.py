@@ -15,6 +15,9 @@ from ..errors import CheckpointError
 
 FORMAT = "capelastic-result"
 FORMAT_VERSION = 1
+#: What h5py raises on damaged files (truncated, a flipped byte in a header, a heap or a name):
+#: readers turn these into CheckpointError.
+READ_ERRORS = (OSError, RuntimeError, ValueError, KeyError, TypeError, UnicodeDecodeError, IndexError)
 
 
 def provenance() -> dict:
@@ -73,13 +76,17 @@ def open_result(path, kind: str | tuple[str, ...], mode: str = "r") -> h5py.File
     kinds = (kind,) if isinstance(kind, str) else tuple(kind)
     try:
         f = h5py.File(path, mode)
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, RuntimeError) as exc:
         raise CheckpointError(f"{path}: not a readable HDF5 file ({exc})") from None
-    fmt = f.attrs.get("format")
+    try:
+        fmt = f.attrs.get("format")
+        k = f.attrs.get("kind")
+    except READ_ERRORS as exc:  # a corrupt header or attribute heap
+        f.close()
+        raise CheckpointError(f"{path}: corrupt HDF5 attributes ({type(exc).__name__}: {exc})") from None
     if fmt != FORMAT:
         f.close()
         raise CheckpointError(f"{path}: not a capelastic result file (format attribute {fmt!r})")
-    k = f.attrs.get("kind")
     if k not in kinds:
         f.close()
         raise CheckpointError(f"{path}: holds a {k!r} result, expected one of {kinds}")
@@ -119,16 +126,19 @@ def content_digest(group: h5py.Group) -> str:
 
     h = hashlib.sha256()
 
+    def name(k) -> bytes:  # a damaged name may come back as bytes
+        return k if isinstance(k, bytes) else k.encode("utf-8", "surrogateescape")
+
     def walk(g):
-        for k in sorted(g.attrs):
+        for k in sorted(g.attrs, key=name):
             if g is group and k == DIGEST_ATTR:
                 continue
-            h.update(b"a" + k.encode() + b"\0" + _digest_bytes(g.attrs[k]))
+            h.update(b"a" + name(k) + b"\0" + _digest_bytes(g.attrs[k]))
         if isinstance(g, h5py.Dataset):
             h.update(b"d" + _digest_bytes(g[()]))
             return
-        for k in sorted(g):
-            h.update(b"n" + k.encode() + b"\0")
+        for k in sorted(g, key=name):
+            h.update(b"n" + name(k) + b"\0")
             walk(g[k])
 
     walk(group)
@@ -137,14 +147,14 @@ def content_digest(group: h5py.Group) -> str:
 
 def verify_digest(f: h5py.File, path) -> None:
     """Raise CheckpointError unless the file's content matches the digest it records."""
-    want = f.attrs.get(DIGEST_ATTR)
+    try:
+        want = f.attrs.get(DIGEST_ATTR)
+        got = content_digest(f) if want is not None else None
+    except READ_ERRORS as exc:  # a dataset failing its fletcher32 check, a damaged heap or name
+        raise CheckpointError(f"{path}: unreadable content ({type(exc).__name__}: {exc})") from None
     if want is None:
         raise CheckpointError(f"{path}: no content digest ({DIGEST_ATTR!r} attribute): not written by "
                               "Result.to_hdf5 of this capelastic version, or the attribute was removed")
-    try:
-        got = content_digest(f)
-    except (OSError, ValueError, KeyError) as exc:  # a dataset that fails its fletcher32 check reads as OSError
-        raise CheckpointError(f"{path}: unreadable content ({type(exc).__name__}: {exc})") from None
     if _plain_str(want) != got:
         raise CheckpointError(f"{path}: content does not match its SHA-256 digest (the file was edited or is "
                               "corrupt); refusing to read it")

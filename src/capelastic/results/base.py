@@ -29,8 +29,8 @@ import attrs
 import numpy as np
 
 from ..errors import CheckpointError
-from ._hdf5 import (DIGEST_ATTR, FORMAT, content_digest, open_result, provenance as _provenance, read_material,
-                    verify_digest, write_header)
+from ._hdf5 import (DIGEST_ATTR, FORMAT, READ_ERRORS, content_digest, open_result, provenance as _provenance,
+                    read_material, verify_digest, write_header)
 
 _KINDS: dict[str, type] = {}
 #: Root attributes written by the header: fields of these names are not flattened onto the root.
@@ -187,10 +187,11 @@ class Result:
                 if a.name in fields.attrs or a.name in fields:
                     kw[a.name] = _read_value(fields, a.name)
             extra = cls._read_extra(g, kw, material, params)
-        except (KeyError, ValueError, TypeError, json.JSONDecodeError) as exc:
+            _check_required_numbers(cls, kw, path)
+            obj = cls(**kw, **extra, parameters=params, material=material, provenance=prov)
+        except READ_ERRORS + (json.JSONDecodeError,) as exc:
             raise CheckpointError(f"{path}: corrupt or incompatible {cls.KIND!r} result ({type(exc).__name__}: {exc})") \
                 from None
-        obj = cls(**kw, **extra, parameters=params, material=material, provenance=prov)
         obj._validate_read(path)
         return obj
 
@@ -201,6 +202,24 @@ class Result:
 
     def _validate_read(self, path) -> None:
         """Hook: check what was read (shapes, ranges); raise CheckpointError naming what is wrong."""
+
+
+def _check_required_numbers(cls, kw: dict, path) -> None:
+    """Every required float field of a result (no default: a computed number, h1, Tbar, r_max ...)
+    must read back as a finite real number; optional ones (NaN when not computed) as a real number."""
+    for a in attrs.fields(cls):
+        if a.type not in (float, "float") or a.name in cls.TRANSIENT:
+            continue
+        if a.name not in kw:
+            if a.default is attrs.NOTHING:
+                raise CheckpointError(f"{path}: field {a.name!r} of the {cls.KIND!r} result is missing")
+            continue
+        v = kw[a.name]
+        ok = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
+        if not ok or (a.default is attrs.NOTHING and not math.isfinite(float(v))):
+            raise CheckpointError(f"{path}: field {a.name!r} of the {cls.KIND!r} result reads {v!r}; "
+                                  "expected a finite number")
+        kw[a.name] = float(v)
 
 
 def _plain(v):
@@ -280,10 +299,18 @@ def read_result(path) -> Result:
 
 
 def _read_verified(f, path) -> Result:
+    from ..errors import CapelasticError
+
     cls = _KINDS[f.attrs["kind"]]
     if cls.DIGESTED:
         verify_digest(f, path)
-    return cls._read(f, path)
+    try:
+        return cls._read(f, path)
+    except CapelasticError:
+        raise
+    except READ_ERRORS as exc:  # a reader of its own (profiles, runs, sweeps) meeting a damaged file
+        raise CheckpointError(f"{path}: corrupt or incompatible {cls.KIND!r} result ({type(exc).__name__}: {exc})") \
+            from None
 
 
 def plot_outline(ax, z, h, xlabel: str, ylabel: str, figsize=(7, 2.5), **kw):

@@ -300,7 +300,7 @@ class Profile(Result):
         self._write_common(g)
         g.attrs["profile_kind"] = self.kind
         g.attrs["energy"] = json.dumps(_energy_record(self.model))
-        for k in ("pbar", "Tbar", "h_min", "h_max", "sphericity", "error_estimate"):
+        for k in ("pbar", "Tbar", "h_min", "h_max", "sphericity", "error_estimate", "tolerance"):
             g.attrs[k] = float(getattr(self, k))
         g.attrs["ends"] = json.dumps({"lo": list(d["lo"]), "hi": list(d["hi"])})
         if self.kind == "periodic":
@@ -328,6 +328,8 @@ class Profile(Result):
             for k in _SCALARS:
                 v = p.attrs[k]
                 data[k] = int(v) if k in ("n", "n_gauss") else float(v)
+            if "tolerance" in g.attrs:
+                data["tolerance"] = float(g.attrs["tolerance"])
             ends = json.loads(g.attrs["ends"])
             data["lo"], data["hi"] = tuple(ends["lo"]), tuple(ends["hi"])
             kind = str(g.attrs["profile_kind"])
@@ -403,10 +405,22 @@ def _check_consistent(prof, z_s, h_s, path) -> None:
             dp = float(np.max(np.abs(prof.pbar_of(zq) - prof.pbar)))
     except ArithmeticError as exc:
         raise CheckpointError(f"{path}: panel data fail to evaluate ({type(exc).__name__}: {exc})") from None
-    tol_c = 1e-6 * scale + 100 * max(prof.error_estimate, 0.0)
+    # T and pbar are constant along a profile to ~1e-12 (tests: 1e-11 fronts, 1e-9 periodic states);
+    # 1e-8 leaves margin and still refuses a recorded Tbar shifted by a relative 1e-7
+    tol_c = 1e-8 * scale + 100 * max(prof.error_estimate, 0.0)
     if not (dT <= tol_c and dp <= tol_c):
         raise CheckpointError(f"{path}: T(z), pbar(z) from the panels differ from the recorded Tbar, pbar by "
                               f"{dT:.3g}, {dp:.3g} (allowed {tol_c:.1e}): not an equilibrium; edited file")
+    if prof.kind == "periodic":  # the recorded volume against a quadrature of the panels' own h(z)
+        half = prof.half_period
+        try:
+            with np.errstate(all="ignore"):
+                v = prof.volume_between(-half, half, n=16 * max(25, math.ceil(4 * half)))
+        except ArithmeticError:
+            v = math.nan
+        if not abs(v - prof.volume) <= 1e-8 * abs(prof.volume):
+            raise CheckpointError(f"{path}: the recorded volume per period {prof.volume!r} differs from the "
+                                  f"panels' h(z) ({v!r}): edited file")
 
 
 def _validate_panels(d: dict, kind: str, path) -> None:

@@ -28,6 +28,9 @@ __all__ = ["growth_rate", "spectrum", "eigenmode", "fastest_mode", "marginal_alp
 
 #: Fewest collocation points accepted (the parity grid needs a few interior points).
 N_MIN = 4
+#: The most Chebyshev points of one dense QZ (a 4 N_MAX x 4 N_MAX pencil: about a second); a mode
+#: that needs more (a wavenumber q >~ 1e3 h0^-1, far below any continuum length) is refused.
+N_MAX = 400
 _PENCILS = Memo(8)  # bounded: a sweep over Oh must not keep every pencil
 _CUTOFFS = Memo(256)
 
@@ -50,7 +53,7 @@ def _checks(model, q, Oh, n):
 def _check_n(n):
     from ...validation import check_integer
 
-    return check_integer("n", n, N_MIN, "Chebyshev points")
+    return check_integer("n", n, N_MIN, "Chebyshev points", N_MAX)
 
 
 def default_n(model, q, Oh) -> int:
@@ -74,7 +77,10 @@ def default_n(model, q, Oh) -> int:
         q = np.minimum(q, 1.0)
     w = np.abs(slender_growth_rate(q, _alpha_eff(model), Oh)) + 0.02
     K = Oh * w + ia
-    lmax = float(np.max(np.sqrt(q * q + w * w / K)))
+    with np.errstate(over="ignore", invalid="ignore"):
+        lmax = float(np.max(np.sqrt(q * q + w * w / K)))
+    if not math.isfinite(lmax):
+        raise ValueError(f"q={float(np.max(q))!r}, Oh={Oh!r}: the mode's radial scale overflows double precision")
     return int(min(120, max(12, math.ceil(12 + 0.3 * lmax))))
 
 

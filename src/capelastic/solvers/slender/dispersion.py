@@ -44,7 +44,7 @@ import sympy as sp
 
 from ...errors import NoSolutionError
 from ...results.modes import FastestMode, LinearSpectrum
-from ...validation import check_Oh
+from ...validation import check_Oh, real_array
 from ..memo import Memo
 
 __all__ = ["growth_rate", "fastest_mode", "onset", "linear_spectrum", "dispersion_expr", "FastestMode",
@@ -116,21 +116,25 @@ def growth_rate(model, q, Oh):
         :math:`q = 0, q_m`, negative where stable.
     """
     Oh = check_Oh(Oh)
-    qa = np.asarray(q, dtype=float)
+    qa = real_array("q", q)
     if not np.all(np.isfinite(qa)):
         raise ValueError(f"q={q!r} must be finite wavenumbers")
     lin = _lin(model)
     hb, K, c, beta = lin["h_b"], lin["K"], lin["c"], lin["beta"]
-    q2 = qa * qa
-    bcoef = beta * Oh * q2
-    d = 0.5 * q2 * hb * (K + c * q2)
-    disc = bcoef * bcoef + 4.0 * d
-    sq = np.sqrt(np.maximum(disc, 0.0))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):  # overflow: refused below
+        q2 = qa * qa
+        bcoef = beta * Oh * q2
+        d = 0.5 * q2 * hb * (K + c * q2)
+        disc = bcoef * bcoef + 4.0 * d
+        sq = np.sqrt(np.maximum(disc, 0.0))
         # 2d/(b + sqrt(b^2 + 4d)): the root without cancellation (large Oh, q near 0 or q_m)
         real_root = np.where(bcoef + sq > 0, 2.0 * d / (bcoef + sq), 0.0)
-    out = np.where(disc >= 0, real_root, -0.5 * bcoef)
+        out = np.where(disc >= 0, real_root, -0.5 * bcoef)
     out = np.where(q2 == 0, 0.0, out)
+    if not np.all(np.isfinite(out)):  # q^2 or Oh q^2 beyond the float range
+        bad = qa[~np.isfinite(np.broadcast_to(out, qa.shape))].ravel()
+        raise ValueError(f"q={float(bad[0])!r}, Oh={Oh!r}: the growth rate overflows double precision "
+                         "(q^2, Oh q^2 beyond 1e308); admissible |q| and Oh q^2 below ~1e150")
     return float(out) if out.ndim == 0 else out
 
 
@@ -154,6 +158,9 @@ def fastest_mode(model, Oh) -> FastestMode:
             f"alpha={model.alpha!r} <= alpha_s(h_b)={a_s:.12g} (base radius h_b={hb:.6g}): the uniform "
             "thread is linearly stable, there is no fastest-growing mode; unstable for alpha > alpha_s(h_b)")
     qs = math.sqrt(K / (beta * Oh * math.sqrt(-2.0 * c / hb) - 2.0 * c))
+    if not (qs > 0 and math.isfinite(2 * math.pi / qs)):
+        raise ValueError(f"Oh={Oh!r}: the fastest wavenumber q* ~ Oh^(-1/2) underflows double precision "
+                         f"(q* = {qs!r}); admissible Oh below ~1e300")
     om = growth_rate(model, qs, Oh)
     return FastestMode(q=qs, omega=float(om), q_m=math.sqrt(-K / c), wavelength=2 * math.pi / qs, Oh=Oh,
                        alpha=model.alpha, base_radius=hb, model="slender", material=model.material,

@@ -28,7 +28,8 @@ from __future__ import annotations
 import math
 import numpy as np
 
-from ...errors import AdmissibilityError, NoSolutionError
+from ...errors import AdmissibilityError, ConvergenceError, NoSolutionError
+from ...validation import real_number
 from ...models import SlenderModel
 from ...numerics import quadrature as Q
 from ...results.profile import Profile
@@ -67,7 +68,13 @@ def quad_data(model: SlenderModel, k: int) -> np.ndarray:
         if model.material.domain_expr() is not None:
             lo, hi = model.admissible_range()
         else:
-            lo, hi = 0.0, math.inf
+            # a law without domain() may still lock (a log, a pole, a root in W): the edges of its
+            # scan range are those radii, located to round-off (H_MIN, H_MAX: no edge)
+            from ...models.slender import H_MAX, H_MIN
+
+            lo, hi = model.scan_range()
+            lo = lo if lo > H_MIN else 0.0
+            hi = hi if hi < H_MAX else math.inf
         qd = _QD[key] = np.ascontiguousarray(np.concatenate([[k, max(lo, 0.0), hi], gx, gw]))
         if len(_QD) > 256:
             _QD.pop(next(iter(_QD)))
@@ -163,8 +170,17 @@ def build_branch(model: SlenderModel, pbar: float, Tbar: float, lo: End, hi: End
     prm = np.array([sp_[1] for sp_ in specs], dtype=np.float64).reshape(npan, 4)
     tt = np.array([(sp_[2], sp_[3]) for sp_ in specs], dtype=np.float64).reshape(npan, 2)
     dirs = np.array([sp_[4] for sp_ in specs], dtype=np.int64)
-    z0, V0, zlo, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad = Q.assemble(kinds, prm, tt, dirs, n, pbar, Tbar, kt, par,
-                                                                           qd)
+    try:
+        z0, V0, zlo, hend, ch, cz, cZ, cV, err, zrun, Vrun, bad = Q.assemble(kinds, prm, tt, dirs, n, pbar, Tbar, kt,
+                                                                               par, qd)
+    except (ZeroDivisionError, FloatingPointError) as exc:
+        # an end so close to a double root (the spinodal pressure, the critical point) that a
+        # Taylor remainder's leading coefficient vanishes in double precision
+        raise ConvergenceError(
+            f"(pbar={pbar!r}, Tbar={Tbar!r}): the profile's quadrature failed between h = {a:.12g} ({lo.kind}) and "
+            f"h = {b:.12g} ({hi.kind}) ({type(exc).__name__}: {exc}): an end is a double root to within rounding "
+            "(a pressure at the spinodal value, or alpha at the critical point); not resolvable in double precision",
+            {"pbar": float(pbar), "Tbar": float(Tbar), "h_lo": a, "h_hi": b}) from None
     if bad >= 0:
         t0, t1 = tt[bad]
         raise NoSolutionError(
@@ -254,7 +270,7 @@ def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_
     """
     from .coexistence import coexistence, pressure_root
 
-    pbar = float(pbar)
+    pbar = real_number("pbar", pbar)
     if not math.isfinite(pbar):
         raise ValueError(f"pbar={pbar!r} must be finite")
     co = coexistence(model)
@@ -313,7 +329,7 @@ def profile(model: SlenderModel, pbar: float, Tbar: float, *, n: int = N_CHEB, n
     NoSolutionError
         If no bounded profile exists for the pair (names the pair and what is missing).
     """
-    pbar, Tbar = float(pbar), float(Tbar)
+    pbar, Tbar = real_number("pbar", pbar), real_number("Tbar", Tbar)
     for nm, v in (("pbar", pbar), ("Tbar", Tbar)):
         if not math.isfinite(v):
             raise ValueError(f"{nm}={v!r} must be finite")
