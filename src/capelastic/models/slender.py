@@ -486,7 +486,10 @@ class SlenderModel(Model):
     # ------------------------------------------------------------------ numbers (vectorised)
     def _vec(self, name, x):
         k = getattr(self.kernels("uniform"), name)
-        x = np.asarray(x, dtype=float)
+        x = np.asarray(x)
+        if x.dtype.kind not in "iuf":  # complex, boolean, None, strings: not radii
+            raise ValueError(f"h={x.tolist()!r} must be real radii")
+        x = x.astype(float, copy=False)
         if self.material.domain_expr() is not None:
             for v in x.ravel():  # beyond locking the formulas are NaN or meaningless: refuse
                 self.check_radius(float(v))

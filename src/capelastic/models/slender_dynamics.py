@@ -569,7 +569,7 @@ class SlenderDynamics:
         return rows[:nnz], cols[:nnz], vals[:nnz]
 
     def jacobian_dense(self, y, Oh=None, *, momentum: bool = True) -> np.ndarray:
-        """The exact Jacobian of :meth:`rhs` (dense).  ``jacobian_coo`` (the banded Newton matrix
+        r"""The exact Jacobian of :meth:`rhs` (dense).  ``jacobian_coo`` (the banded Newton matrix
         of the time stepper) leaves out the rank-one part of the periodic momentum multiplier,
         ``1_v (grad lambda)^T`` with :math:`\lambda = -\dot P/S`, which is O(dz^2); it is added here
         unless ``momentum=False``."""
