@@ -144,10 +144,12 @@ class Material:
 
     def validate(self) -> None:
         """Check normalisation: W(3, 3) = 0 and initial shear modulus 1 (to 1e-12)."""
-        from ..validation import real_number
+        import numbers
 
-        for n in self.parameter_names:  # a number, before any law-specific check reads it
-            real_number(f"{type(self).__name__}: {n}", getattr(self, n))
+        for n in self.parameter_names:  # a real number, before any law-specific check reads it
+            v = getattr(self, n)
+            if isinstance(v, bool) or not isinstance(v, numbers.Real):
+                raise ValueError(f"{type(self).__name__}: {n}={v!r} must be a real number")
         self.check_parameters()
         W0 = self.W(3.0, 3.0)
         if not abs(W0) < 1e-12:
