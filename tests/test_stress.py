@@ -311,7 +311,7 @@ def test_coexistence_and_critical_point(profile):
 #: * a law with a pole and no domain() (PoleLaw(10), alpha=1e4, profile(1.1087019997177496, 0.7758421377637438)):
 #:   h(z) off by 5e-6 in z with error_estimate 2e-15 (Gauss-Legendre rules not graded toward the pole).
 _LOCKING_FRONT = (
-    "DEFECT (silently wrong, open at 4769461): COAS fronts next to a locking radius are off in z while their "
+    "fixed after 4485d4e by the conservation check; before: COAS fronts next to a locking radius were off in z while their "
     "error_estimate is <= 1e-10 (checked against an independent 30-digit mpmath quadrature of z = int dh/sqrt(f)): "
     "Gent(Jm=1e4), alpha=10**8.5 (h2 = 70.68 within 6e-4 of the locking radius 70.72): z off by 4.6e-6 from z ~ 21 "
     "on, T(z) - Tbar = 5.4e-6, in the cluster panels (kind 3) next to h2; n=48 or n_gauss=60 do not help. "
@@ -328,11 +328,12 @@ def test_periodic_profile_of_a_law_with_a_pole():
     check_profile(prof, rep, np.linspace(0.0, prof.wavelength, 201))
 
 
-@pytest.mark.xfail(strict=True, reason=_LOCKING_FRONT)
 @pytest.mark.parametrize("material,alpha", [(ce.Gent(Jm=1e4), 10**8.5), (ce.Gent(Jm=1.0), 10**7.5),
                                             (SqrtLocking(Jm=1.0), 19109.529749704405)],
                          ids=["gent-1e4", "gent-1", "sqrt-locking"])
 def test_front_next_to_a_locking_radius(material, alpha):
+    """Was silently wrong (%s).  Now the conservation check of the returned profile (T(z), pbar(z)
+    at the plateau panels) refuses these fronts with a ConvergenceError, or they are right.""" % _LOCKING_FRONT
     m = ce.SlenderModel(material, alpha)
     rep = f"ce.SlenderModel({material!r}, {alpha!r}).coexistence_profile()"
     prof = check_call(m.coexistence_profile, rep)

@@ -304,8 +304,22 @@ def bead(model: SlenderModel, pbar: float, *, n: int = N_CHEB, n_gauss: int = N_
     return prof
 
 
+#: Conservation check of a returned profile: T(z), pbar(z) must equal Tbar, pbar to this many times
+#: ``tol`` (relative to max(1, |Tbar|, |pbar|)); they are constant to ~1e-12 where the quadrature is right.
+CONSERVATION_FACTOR = 100.0
+_CHECK_POINTS = 8
+
+
 def _check_estimate(prof, tol, what):
-    """Refuse a profile whose quadrature error estimate exceeds the tolerance asked for."""
+    """Refuse a profile whose quadrature error estimate exceeds the tolerance asked for, or whose
+    first integrals are not constant along it.
+
+    The estimate (trailing Chebyshev coefficients) can miss an error of the plateau panels: next to
+    a locking radius (Gent Jm = 1e4 at alpha = 10^8.5, h2 within 6e-4 of locking) a front was off by
+    5e-6 in z with an estimate of 5e-11.  T(z) and pbar(z) of ``nd_T``/``nd_P``, evaluated from the
+    panels at the midpoints of the plateau panels (where that error lives), are an independent
+    indicator of it.
+    """
     from ...errors import ConvergenceError
 
     tol = float(tol)
@@ -313,6 +327,27 @@ def _check_estimate(prof, tol, what):
     if not prof.error_estimate <= tol:
         raise ConvergenceError(f"{what}: the profile's error estimate {prof.error_estimate:.3g} exceeds tol={tol:g} "
                                "(raise n / n_gauss, or tol)", {"error_estimate": prof.error_estimate, "tol": tol})
+    d = prof.data
+    zl = np.asarray(d["zlo"], dtype=float)
+    zr = np.append(zl[1:], np.inf)  # panel p spans [zlo[p], zlo[p + 1])
+    sel = (np.asarray(d["kinds"]) == Q.PLATEAU) & np.isfinite(zl) & np.isfinite(zr)
+    if not sel.any():
+        return
+    zm = 0.5 * (zl[sel] + zr[sel])
+    if zm.size > _CHECK_POINTS:
+        zm = zm[np.linspace(0, zm.size - 1, _CHECK_POINTS).round().astype(int)]
+    zm = zm[(zm >= d["z_lo"]) & (zm <= d["z_hi"])] if prof.kind == "periodic" else zm
+    if zm.size == 0:
+        return
+    with np.errstate(all="ignore"):
+        spread = max(float(np.max(np.abs(prof.T(zm) - prof.Tbar))), float(np.max(np.abs(prof.pbar_of(zm) - prof.pbar))))
+    scale = max(1.0, abs(prof.Tbar), abs(prof.pbar))
+    if not spread <= CONSERVATION_FACTOR * tol * scale:
+        raise ConvergenceError(
+            f"{what}: T(z) and pbar(z) along the profile differ from Tbar, pbar by {spread:.3g} (allowed "
+            f"{CONSERVATION_FACTOR * tol * scale:.1e}) although the quadrature's estimate is {prof.error_estimate:.3g}: "
+            "the plateau panels are not resolved (a plateau next to a locking radius?); not resolvable at this "
+            "n / n_gauss", {"error_estimate": prof.error_estimate, "conservation_error": spread, "tol": tol})
 
 
 def profile(model: SlenderModel, pbar: float, Tbar: float, *, n: int = N_CHEB, n_gauss: int = N_GAUSS,
