@@ -304,13 +304,38 @@ def test_laws_without_domain_reach_their_locking_radii(law, alpha, guess):
     assert e < 1e-10
     assert e <= ce.solvers.slender.coexistence.coexistence_error_estimate(m)
     # the scan range is the open set where the kernels are finite, to round-off: the locking radii
-    # I1 - 3 = Jm (h^-4 + 2 h^2 - 3 = 10), with no margin
+    # I1 - 3 = Jm (h^-4 + 2 h^2 - 3 = 10), with no margin for a law without domain() (a law with one
+    # keeps a relative 1e-10 inside the zero of its domain function: test_gent_edge_margin)
     lo, hi = m.scan_range()
     with mp.workdps(40):
         lock = [mp.findroot(lambda h: h**-4 + 2 * h**2 - 3 - 10, g) for g in (0.53, 2.55)]
     tol = 1e-13 if law in ("gentlog", "sqrt") else 1e-6  # the pole's rational kernel is inf within 1e-7 of it
     assert _rel(lo, lock[0]) < tol and _rel(hi, lock[1]) < tol
     assert lo > lock[0] and hi < lock[1]
+
+
+@pytest.mark.parametrize("alpha", [6.0, 10.0, 28.0, 50.0, 1000.0])
+def test_gent_edge_margin(alpha):
+    """Gent Jm = 3516.97 (found by hypothesis): at the zero of its domain function, evaluated by
+    cancellation (g = 5e-13), P is rounding noise (+6e17 at the edge, -2e16 one ulp inside) and the
+    pair's brackets broke (a ZeroDivisionError, a wrong pair refused by its estimate).  The scan range
+    keeps a relative 1e-10 inside the locking radii; the pair is then the one of its neighbours'
+    smooth family: against Jm = 3500 and 3534 (the COAS pair depends on Jm like 1/Jm)."""
+    Jm = 3516.9706820548286
+    m = ce.SlenderModel(ce.Gent(Jm=Jm), alpha)
+    r = m.coexistence()
+    with mp.workdps(40):  # the locking radii: h^-4 + 2 h^2 - 3 = Jm
+        lock = [mp.findroot(lambda h: h**-4 + 2 * h**2 - 3 - Jm, g) for g in (Jm ** -0.25, (Jm / 2) ** 0.5)]
+    lo, hi = m.scan_range()
+    assert 0.5e-10 < float(lo / lock[0] - 1) < 2e-10 and 0.5e-10 < float(1 - hi / lock[1]) < 2e-10
+    # quadratic interpolation in 1/Jm from three neighbours (interpolation error ~ 1e-6 of their spread)
+    Js = (3450.0, 3500.0, 3600.0)
+    nb = [ce.SlenderModel(ce.Gent(Jm=J), alpha).coexistence() for J in Js]
+    x, xs = 1 / Jm, [1 / J for J in Js]
+    L = [np.prod([(x - xs[j]) / (xs[i] - xs[j]) for j in range(3) if j != i]) for i in range(3)]
+    for q in ("h1", "h2", "pbar", "Tbar"):
+        v = [getattr(c, q) for c in nb]
+        assert abs(getattr(r, q) - sum(li * vi for li, vi in zip(L, v))) < 1e-4 * (max(v) - min(v)) + 1e-12
 
 
 def test_gent_log_matches_the_library_gent():

@@ -56,6 +56,8 @@ H_MIN, H_MAX = 1e-6, 1e12
 _SCAN_KERNELS = ("P", "dP", "Tu", "alpha_s", "dalpha_s")
 #: Grid ratio of the outward walk that brackets an edge, and the relative width the bisection ends at.
 _EDGE_STEP, _EDGE_RTOL = 1.01, 1e-15
+#: Relative distance the scan range keeps from a located edge (the kernels' rounding floor there).
+_EDGE_MARGIN = 1e-10
 
 
 def _edge(ok_vec, end: float) -> float:
@@ -426,7 +428,14 @@ class SlenderModel(Model):
                         good &= sgn * np.asarray(g(x), dtype=float) > 0
                 return good
 
-            cache[key] = (_edge(ok_vec, H_MIN), _edge(ok_vec, H_MAX))
+            lo, hi = _edge(ok_vec, H_MIN), _edge(ok_vec, H_MAX)
+            # a relative _EDGE_MARGIN in from a located edge: there the kernels are finite but rounding noise
+            # (Gent Jm = 3517: g = Jm - (I1 - 3) = 5e-13 by cancellation and P(lo) = +6e17 while
+            # P(lo (1 + 1e-15)) = -2e16), and a bracket end with a garbage sign breaks the root finders
+            # (only where the edge is the domain() function's zero, evaluated by cancellation; a law
+            # without domain() keeps its located edge: its pole law's turning points lie within 1e-10)
+            mg = _EDGE_MARGIN if self.material.domain_expr() is not None else 0.0
+            cache[key] = (lo * (1 + mg) if lo > H_MIN else lo, hi * (1 - mg) if hi < H_MAX else hi)
         return cache[key]
 
     def _singular_factors(self) -> list:
