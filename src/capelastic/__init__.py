@@ -43,6 +43,7 @@ _LAZY = {
     "Profile": "results.profile", "CoexistenceResult": "results.uniform", "CriticalPoint": "results.uniform",
     "FastestMode": "results.modes", "SelectedState": "results.selection", "EvolutionResult": "results.evolution",
     "AxisymmetricState": "results.axisymmetric", "AxisymmetricSelectedState": "results.axisymmetric",
+    "AxisymmetricEvolution": "results.axisymmetric_evolution",
     "sweep": "studies.sweeps", "SweepResult": "studies.sweeps",
     "phase_map": "studies.phase_map", "PhaseMap": "studies.phase_map",
 }
@@ -77,7 +78,7 @@ __all__ = [
     "rayleigh_growth_rate", "stokes_growth_rate", "slender_growth_rate",
     # results
     "Result", "read_result", "CoexistenceResult", "CriticalPoint", "Profile", "FastestMode", "SelectedState",
-    "EvolutionResult", "AxisymmetricState", "AxisymmetricSelectedState",
+    "EvolutionResult", "AxisymmetricState", "AxisymmetricSelectedState", "AxisymmetricEvolution",
     # sweeps and the phase map
     "sweep", "SweepResult", "phase_map", "PhaseMap",
     # errors

@@ -38,6 +38,7 @@ SHORTHANDS = [
     (AxisymmetricModel, "cutoff", f"{_AXI}.stability", "cutoff"),
     (AxisymmetricModel, "periodic_state", f"{_AXI}.equilibrium", "periodic_state"),
     (AxisymmetricModel, "selected_state", f"{_AXI}.equilibrium", "selected_state"),
+    (AxisymmetricModel, "evolve", f"{_AXI}.dynamics", "evolve"),
 ]
 
 

@@ -83,7 +83,7 @@ def kinematics(b, bt, bs, zt, zs, t, Zp, order: int = 2):
     FloatingPointError
         If ``b <= 0`` somewhere (the hoop stretch :math:`\sqrt{2b}` is not real).
     """
-    if np.any(b <= 0):
+    if np.any(np.real(b) <= 0):  # np.real: complex-step derivatives pass complex primitives
         raise FloatingPointError("hoop stretch r/R = sqrt(2b) not real: b <= 0 at some point")
     a = np.sqrt(2 * b)
     ia = 1.0 / a
@@ -91,7 +91,8 @@ def kinematics(b, bt, bs, zt, zs, t, Zp, order: int = 2):
     iZ = 1.0 / Zp
     qt = b + t * bt
     shape = np.broadcast(b, t, Zp).shape
-    F = np.empty((5,) + shape)
+    dt_ = np.result_type(b, bt, bs, zt, zs, t, Zp)
+    F = np.empty((5,) + shape, dtype=dt_)
     F[0] = 2 * qt * ia
     F[1] = sq * bs * ia * iZ
     F[2] = 2 * sq * zt
@@ -100,7 +101,7 @@ def kinematics(b, bt, bs, zt, zs, t, Zp, order: int = 2):
     if order == 0:
         return F
     ia3 = ia**3
-    dF = np.zeros((5, 5) + shape)
+    dF = np.zeros((5, 5) + shape, dtype=dt_)
     dF[0, 0] = 2 * ia - 2 * qt * ia3
     dF[0, 1] = 2 * t * ia
     dF[1, 0] = -sq * bs * ia3 * iZ
@@ -280,7 +281,7 @@ class AxisymmetricCell:
 
     def primitives(self, fields: dict, where: str) -> dict:
         """Primitive values (b, bt, bs, zt, zs) at the point set ``where`` ('e', 'p', 's')."""
-        out = {u: self._rad(f, where, kind) @ fields[f] @ self.S[sop].T for u, (f, kind, sop) in self.prim_ops.items()}
+        out = self.primitive_rates(fields, where)
         out["zs"] = out["zs"] + self.dZk
         return out
 
@@ -360,11 +361,30 @@ class AxisymmetricCell:
     def _grad_fields(self, loc) -> dict:
         out = {k: np.zeros(self.shapes[k]) for k in ("b", "w", "p")}
         for where in ("e", "p", "s"):
-            for u, val in loc[where]["g"].items():
-                f, kind, sop = self.prim_ops[u]
-                out[f] += self._rad(f, where, kind).T @ val @ self.S[sop]
+            self.add_primitive_gradient(out, loc[where]["g"], where)
         out["p"] = loc["p"]["gp_raw"]  # constraint rows: a weighted mean of J - 1
         return out
+
+    def add_primitive_gradient(self, out: dict, g: dict, where: str = "e") -> dict:
+        r"""Add to the fields ``out`` the gradient with respect to the unknowns of
+        :math:`\sum_{\text{points}} g_u\,\delta u` (``g`` a dict primitive -> values at ``where``): the
+        transpose of :meth:`primitives`."""
+        for u, val in g.items():
+            f, kind, sop = self.prim_ops[u]
+            out[f] += self._rad(f, where, kind).T @ val @ self.S[sop]
+        return out
+
+    def primitive_rates(self, fields: dict, where: str = "e") -> dict:
+        """Rates of the primitives for rates ``fields`` of the unknowns (:meth:`primitives` without
+        the map's constant part of ``zs``)."""
+        return {u: self._rad(f, where, kind) @ fields[f] @ self.S[sop].T for u, (f, kind, sop) in self.prim_ops.items()}
+
+    def primitive_matrix(self, H: dict, where: str = "e") -> np.ndarray:
+        r"""Dense matrix (all unknowns) of :math:`\sum_{\text{points}} H_{uv}\,\delta u\,\delta v` for a
+        dict ``{(u, v): values at where}`` (not necessarily symmetric: row u, column v)."""
+        loc = {k: {} for k in ("e", "p", "s")}
+        loc[where] = {"H": H}
+        return self._assemble(loc, scale_p_rows=False)
 
     def residual(self, x) -> np.ndarray:
         r"""Residual :math:`[\partial\Pi_h/\partial b,\ \partial\Pi_h/\partial w,\ J - 1]`."""

@@ -39,7 +39,7 @@ from ..numerics.fourier import MirrorGrid
 from ..numerics.polynomials import lagrange_matrices
 from .axisymmetric_cell import kinematics
 
-__all__ = ["FieldEvaluator", "diagnostics", "tension", "eshelby", "resolution_tails"]
+__all__ = ["FieldEvaluator", "diagnostics", "tension", "eshelby", "resolution_tails", "transfer", "map_from_state"]
 
 
 class FieldEvaluator:
@@ -202,3 +202,90 @@ def resolution_tails(cell, x) -> dict:
         a = np.abs(cell.grid.cos_coefficients(f[key].T).T if key == "b" else cell.grid.sin_coefficients(f[key].T).T)
         ax = max(ax, float(np.max(a[:, 2 * a.shape[1] // 3:]) / np.max(a)))
     return {"radial": rad, "axial": ax}
+
+
+def transfer(cell_from: AxisymmetricCell, x_from, cell_to: AxisymmetricCell) -> np.ndarray:
+    r"""Interpolate a state to another discretisation in the *reference* coordinates (R, Z).
+
+    Every unknown of ``cell_to`` sits at a material point :math:`(R_i, \mathcal Z_{to}(s_k))`; its
+    value is the spectral interpolant of ``cell_from`` at the same material point.  ``w = z - Z``
+    is a property of the material point, so it transfers unchanged."""
+    rt = cell_to.radial
+    s_src = cell_from.s_of_Z(cell_to.Zk)
+    out = {}
+    for key, nodes in (("b", rt.t_b), ("w", rt.t_z), ("p", rt.t_p)):
+        fe = FieldEvaluator(cell_from, x_from, t=nodes)
+        s = np.tile(s_src, (len(nodes), 1))
+        out[key] = fe.ev_sin("w", s[:, 1:]) if key == "w" else fe.ev_cos(key, s)
+    return cell_to.pack(out["b"], out["w"], cell_to.pressure_modes(out["p"]))
+
+
+def map_from_state(cell, x, *, cluster: bool = True):
+    r"""A new axial map that follows the *current* state ``x`` of ``cell`` (r-adaptivity in time).
+
+    The monitor of :meth:`~capelastic.models.axisymmetric_grid.AxialMap.from_shape`, evaluated on
+    the current free surface instead of a slender profile: per unit s,
+    :math:`h^{-1/2}|\partial_s\mathbf x|\,[1 + \text{bump}(z)]` (current arclength weighted by the
+    local radius, the bump at the steepest point of the surface).  Its integral
+    :math:`\sigma(s)` is exact from the cosine series of the monitor; the new map sends the
+    equidistributed :math:`s'` to the material coordinate :math:`\mathcal Z(s_{old})` with
+    :math:`\sigma(s_{old}) = \sigma(\pi)\,s'/\pi`, as a Chebyshev series (to 1e-14).  Like every map
+    it is a coordinate choice: it decides the resolution, never the solution.
+    """
+    from numpy.polynomial import chebyshev as C
+
+    from ..numerics.polynomials import chebfun
+    from .axisymmetric_grid import AxialMap, periodic_bump
+
+    L = cell.L
+    g = MirrorGrid(4 * cell.grid.N)
+    fe = FieldEvaluator(cell, x, t=[1.0])
+    pr = fe.primitives(g.s[None, :])
+    h = np.sqrt(2 * pr["b"][0])
+    hs = pr["bs"][0] / h
+    zs = pr["zs"][0]
+    z = pr["z"][0]
+    mon = np.sqrt(hs * hs + zs * zs) / np.sqrt(h)
+    if cluster:
+        slope = np.abs(hs / zs)
+        j = int(np.argmax(slope))
+        if slope[j] > 1e-12:
+            mon = mon * (1 + periodic_bump(L, float(z[j]), float((h.max() - h.min()) / slope[j]))(z))
+    # a smooth map, not an exact equidistribution: the monitor carries the derivatives of the
+    # state's top modes (its truncation error times m), which an exact equidistribution would
+    # write into the new map and, through the next state, into the map after it (measured at
+    # alpha = 50: r_min 10x worse per rebuild).  The exponential filter keeps the monitor's modes
+    # below ~N/2 of the current grid (the map then resolves at N with room to spare).
+    a = g.cos_coefficients(mon)
+    mm = np.arange(len(a)) / (0.5 * cell.grid.N)
+    a = a * np.exp(-36.0 * mm**8)
+    if np.min(MirrorGrid.eval_cos(a, g.s)) <= 0:
+        raise ValueError("map_from_state: the smoothed monitor is not positive (a shape too sharp for N)")
+    m = np.arange(1, len(a))
+
+    def sigma(s, d=0):
+        return a[0] * s + MirrorGrid.eval_sin(a[1:] / m, s) if d == 0 else MirrorGrid.eval_cos(a, s)
+
+    total = sigma(np.pi)
+
+    def s_old(sp):
+        target = total * np.asarray(sp, dtype=float) / np.pi
+        s = np.asarray(sp, dtype=float).copy()
+        for _ in range(60):
+            ds = (sigma(s) - target) / sigma(s, 1)
+            s = np.clip(s - ds, 0.0, np.pi)
+            if np.max(np.abs(ds), initial=0.0) < 1e-15:
+                break
+        return s
+
+    # compose with the old map's *series*, not with its discrete (nodal-metric) version: the discrete
+    # map differs from the series by the aliasing of its metric, and composing with it would pass
+    # that roughness on to every later map (measured: r_min 10x worse per rebuild at alpha = 50)
+    (cz,), _ = chebfun(lambda sp: np.atleast_2d(cell.map.Z(s_old(sp))), 0.0, np.pi, n0=129, nmax=4097)
+    big = np.nonzero(np.abs(cz) > 1e-17 * np.max(np.abs(cz)))[0]
+    cz = cz[: max(int(big[-1]) + 1, 2)].copy()
+    e0 = C.chebval(-1.0, cz)
+    e1 = C.chebval(1.0, cz) - L / 2
+    cz[0] -= (e0 + e1) / 2
+    cz[1] -= (e1 - e0) / 2
+    return AxialMap(L, cz)

@@ -111,18 +111,23 @@ class UniformShape:
 
 def _cluster_bump(shape, A: float = 10.0):
     r"""The periodic Lorentzian bump of the monitor at the steepest point of ``shape`` (see the
-    module docstring): :math:`A[P(\theta - \theta_j) + P(\theta + \theta_j)](1-\rho)/(1+\rho)`,
-    :math:`P(\theta) = (1-\rho^2)/(1 - 2\rho\cos\theta + \rho^2)`, :math:`\theta = 2\pi z/L`,
-    :math:`\rho = e^{-2\pi w/L}`; None for a flat shape."""
+    module docstring); None for a flat shape."""
     L = shape.L
     zz = np.linspace(0, L / 2, 8001)
     h, hp, _ = shape(zz)
     j = int(np.argmax(np.abs(hp)))
     if abs(hp[j]) < 1e-12:
         return None
-    w = float((h.max() - h.min()) / abs(hp[j]))
+    return periodic_bump(L, float(zz[j]), float((h.max() - h.min()) / abs(hp[j])), A)
+
+
+def periodic_bump(L: float, zj: float, w: float, A: float = 10.0):
+    r""":math:`A[P(\theta - \theta_j) + P(\theta + \theta_j)](1-\rho)/(1+\rho)`,
+    :math:`P(\theta) = (1-\rho^2)/(1 - 2\rho\cos\theta + \rho^2)`, :math:`\theta = 2\pi z/L`,
+    :math:`\rho = e^{-2\pi w/L}`: a bump of height ~A and half-width w at z = +-zj, even about
+    both mirror planes."""
     rho = np.exp(-2 * np.pi * w / L)
-    thj = 2 * np.pi * zz[j] / L
+    thj = 2 * np.pi * zj / L
 
     def P(th):
         return (1 - rho**2) / (1 - 2 * rho * np.cos(th) + rho**2)

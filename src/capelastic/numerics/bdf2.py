@@ -153,9 +153,14 @@ def copy_into(src, dst):
 
 
 # ------------------------------------------------------------------ the controller
-def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, corr_mask, yn, ym1, yJ, tinfo, iinfo,
+def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, emask, corr_mask, yn, ym1, yJ, tinfo, iinfo,
             t_end, t_snap, max_steps, rtol, atol, dt_fixed, steady_tol, newton_tol, diag_out):
     """Advance by accepted steps (see the module docstring).
+
+    ``emask`` marks the components of the error and Newton norms (nonzero: included): the
+    differential ones of a first-order system; the positions only of a constrained mechanical
+    system written in first order (:mod:`capelastic.numerics.mechanics`), whose velocities are BDF
+    differences of positions and carry their rounding times 1/h.
 
     ``corr_mask`` marks components whose sum the scheme conserves exactly (the volume of the
     slender thread): the round-off of the linear solves in that sum is removed after each step.
@@ -243,7 +248,7 @@ def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, corr_mas
             newton_rhs(y, yn, ym1, fy, md, a0, a1, a2, h, bp)
             pcall(solve, bp, bp, w, iw)
             dmax, ymax = newton_update(y, bp)
-            dn = wnorm(bp, y, yn, md, rtol, atol)
+            dn = wnorm(bp, y, yn, emask, rtol, atol)
             if not math.isfinite(dn):
                 break
             if dmax <= 8.0 * EPS * ymax:
@@ -292,7 +297,7 @@ def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, corr_mas
         else:
             lte_milne(y, yp, cfac, lte)
             order = 2.0
-        err = wnorm(lte, y, yn, md, rtol, atol)
+        err = wnorm(lte, y, yn, emask, rtol, atol)
         if dt_fixed <= 0.0 and not (err <= 1.0):
             iinfo[2] += 1
             fac = 0.2 if not math.isfinite(err) else max(0.2, 0.9 * err ** (-1.0 / (order + 1.0)))

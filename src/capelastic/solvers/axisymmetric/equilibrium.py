@@ -34,7 +34,7 @@ import numpy as np
 
 from ...errors import ConvergenceError, NoSolutionError
 from ...models.axisymmetric_cell import AxisymmetricCell
-from ...models.axisymmetric_fields import FieldEvaluator, diagnostics, resolution_tails
+from ...models.axisymmetric_fields import FieldEvaluator, diagnostics, resolution_tails, transfer  # noqa: F401
 from ...models.axisymmetric_grid import AxialMap, UniformShape
 from ...models.base import finite
 from ...numerics.fourier import MirrorGrid
@@ -100,22 +100,6 @@ def choose_N(shape, tol: float, candidates=AUTO_N) -> int:
         if amap.resolution(shape, MirrorGrid(N)) < tol:
             return N
     return candidates[-1]
-
-
-def transfer(cell_from: AxisymmetricCell, x_from, cell_to: AxisymmetricCell) -> np.ndarray:
-    r"""Interpolate a state to another discretisation in the *reference* coordinates (R, Z).
-
-    Every unknown of ``cell_to`` sits at a material point :math:`(R_i, \mathcal Z_{to}(s_k))`; its
-    value is the spectral interpolant of ``cell_from`` at the same material point.  ``w = z - Z``
-    is a property of the material point, so it transfers unchanged."""
-    rt = cell_to.radial
-    s_src = cell_from.s_of_Z(cell_to.Zk)
-    out = {}
-    for key, nodes in (("b", rt.t_b), ("w", rt.t_z), ("p", rt.t_p)):
-        fe = FieldEvaluator(cell_from, x_from, t=nodes)
-        s = np.tile(s_src, (len(nodes), 1))
-        out[key] = fe.ev_sin("w", s[:, 1:]) if key == "w" else fe.ev_cos(key, s)
-    return cell_to.pack(out["b"], out["w"], cell_to.pressure_modes(out["p"]))
 
 
 def _check_grid(n, N):

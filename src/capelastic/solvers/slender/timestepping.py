@@ -302,6 +302,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     dt_fixed = float(dt or 0.0)
     w, iw = disc.workspace(Oh)
     cb = disc.callbacks()
+    emask = (disc.mass != 0.0).astype(np.int64)  # every differential component is in the error test
     bar = None
     if _want_progress(progress):
         from tqdm.auto import tqdm
@@ -324,7 +325,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
                     break
             left = min(left, checkpoint_every - since_ckpt)
             t_before = tinfo[0]
-            status, m = bdf2.advance_compiled(*cb, w, iw, disc.mass, disc.steady_mask, disc.volume_mask, yn, ym1, yJ,
+            status, m = bdf2.advance_compiled(*cb, w, iw, disc.mass, disc.steady_mask, emask, disc.volume_mask, yn, ym1, yJ,
                                               tinfo, iinfo, t_end, next_snap, left, float(rtol), float(atol),
                                               dt_fixed, float(steady_tol), float(newton_tol), buf)
             if m:

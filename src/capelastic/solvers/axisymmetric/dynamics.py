@@ -1,0 +1,551 @@
+r"""Time stepping of the full axisymmetric thread (the paper's 3-D numerics, section "Numerical solution").
+
+The semi-discrete problem is :class:`capelastic.models.axisymmetric_dynamics.AxisymmetricDynamics`
+(the equilibrium cell's residual plus inertia and the Kelvin-Voigt viscous stress of
+``eq:numstress``); the integrator is the shared variable-step BDF2 controller
+(:func:`capelastic.numerics.bdf2.advance`, interpreted mode: the linear solver is LAPACK) with the
+reduced Newton matrix of :mod:`capelastic.numerics.mechanics`; the files are the shared evolution
+files of :mod:`capelastic.results.checkpoint`.
+
+Domain: one period L of a thread mirror-symmetric about z = 0 and z = L/2 (the half cell of the
+equilibria; the ``"periodic"`` boundary).  Lagrangian: the free surface is material.
+
+The grid follows the thread.  Every ``remap_every`` accepted steps the spectral tails of the
+displacement fields are compared with ``space_tol``; above it the axial map is rebuilt on the
+*current* surface (:func:`capelastic.models.axisymmetric_fields.map_from_state`: the current
+arclength weighted by :math:`h^{-1/2}` and a bump at the steepest point), the state is interpolated
+spectrally at the same material points and projected back onto the constraint, and the BDF2
+history restarts (one BDF1 step).  If the rebuilt map still leaves the tail above ``space_tol``,
+N is raised.  No knowledge of the final shape is used.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ...errors import CheckpointError, ConvergenceError
+from ...models.axisymmetric_cell import AxisymmetricCell
+from ...models.axisymmetric_dynamics import AxisymmetricDynamics
+from ...models.axisymmetric_fields import FieldEvaluator, map_from_state, resolution_tails, transfer
+from ...models.axisymmetric_grid import AxialMap
+from ...numerics import bdf2
+from ...numerics.mechanics import ReducedNewton
+from ...results.axisymmetric_evolution import DIAG_NAMES, AxisymmetricEvolution
+from ...results.checkpoint import EvolutionFile, read_checkpoint
+from ...validation import check_integer, check_Oh, check_range
+
+__all__ = ["evolve", "BOUNDARIES", "Run"]
+
+_KIND = "axisymmetric-evolution"
+BOUNDARIES = ("periodic",)
+#: Output grids: surface samples on [0, L/2] (current z) and material points (R, Z).
+N_Z_OUT = 129
+R_OUT = np.linspace(0.0, 1.0, 5)
+N_ZM_OUT = 65
+#: The constraint rows (|J - 1| per pressure mode) are restored to this after each step.
+CONSTRAINT_TOL = 1e-13
+#: A rebuilt map at a raised N must bring the axial tail to this fraction of space_tol (at the
+#: current N, below space_tol suffices: N is raised only when the map alone cannot do it).
+REMAP_MARGIN = 0.5
+_DIAG_SPEC = {
+    "t": ("sqrt(rho h0^3/gamma)", "time after each accepted step"),
+    "dt": ("sqrt(rho h0^3/gamma)", "step size"),
+    "volume": ("pi h0^3", "volume per period (L for the cylinder)"),
+    "free_energy": ("pi gamma h0^2", "surface + elastic energy per period (discrete)"),
+    "kinetic": ("pi gamma h0^2", "kinetic energy per period"),
+    "dissipation": ("pi gamma h0^2/time", "viscous dissipation rate 2 Oh int D:D per period"),
+    "vmax": ("sqrt(gamma/(rho h0))", "largest speed at the nodes"),
+    "r_min": ("h0", "smallest surface radius"),
+    "r_max": ("h0", "largest surface radius"),
+    "error": ("1", "weighted local error estimate (positions)"),
+}
+
+
+class Run:
+    """The discretisation of a run at one moment: cell (map, n, N), dynamics and Newton matrix."""
+
+    def __init__(self, model, Oh, amap: AxialMap, n: int, N: int):
+        self.model, self.Oh = model, float(Oh)
+        self.cell = AxisymmetricCell(model, amap, n, N)
+        self.dyn = AxisymmetricDynamics(self.cell, Oh)
+        self.newton = ReducedNewton(self.dyn.newton_matrix, self.dyn.nu, self.dyn.np_)
+        self.n, self.N = int(n), int(N)
+
+    @property
+    def map_coefficients(self) -> np.ndarray:
+        return self.cell.map.coefficients
+
+    def callbacks(self):
+        dyn = self.dyn
+
+        def rhs(y, out, w, iw):
+            return dyn.rhs(y, out)
+
+        def diag(y, out, w, iw):
+            out[:] = dyn.diagnostics(y)
+            return 1
+
+        def project(y, yprev, w, iw):
+            # the position constraint (hence the volume) to rounding, not just to the Newton
+            # tolerance: Newton steps on g(u) = 0 alone with the factored matrix
+            changed = 0
+            for _ in range(4):
+                g = dyn.constraint(y)
+                if g is None:
+                    return changed
+                if np.max(np.abs(g)) <= CONSTRAINT_TOL:
+                    break
+                y[dyn.su] += self.newton.constraint_correction(g)
+                changed = 1
+            return changed
+
+        return rhs, self.newton.factor, self.newton.solve, diag, project
+
+    def tails(self, y) -> dict:
+        return resolution_tails(self.cell, self.dyn.x_of(y))
+
+    # ------------------------------------------------------------------ transfer to another grid
+    def transfer_to(self, other: "Run", y) -> np.ndarray:
+        """The state y at the same material points of ``other``, projected onto its constraint
+        (positions and velocities, in the kinetic metric).
+
+        The source is filtered first (the exponential filter of
+        :meth:`~capelastic.models.axisymmetric_dynamics.AxisymmetricDynamics.filtered`): its top modes
+        hold its own truncation error, which the new map would move to wavenumbers beyond any
+        grid (measured at alpha = 50: without the filter the tail on the rebuilt map stalled at
+        5e-8 whatever N, and N ran to 240; the removed content is below the tail that triggered
+        the rebuild)."""
+        d0, d1 = self.dyn, other.dyn
+        c0, c1 = self.cell, other.cell
+        y = d0.filtered(y)
+        x = transfer(c0, d0.x_of(y), c1)
+        zp = np.zeros(d0.np_)
+        v = transfer(c0, np.concatenate([y[d0.sv], zp]), c1)[: d1.nu]
+        a = transfer(c0, np.concatenate([y[d0.sa], zp]), c1)[: d1.nu]
+        out = np.zeros(d1.n)
+        out[d1.su], out[d1.sp], out[d1.sv], out[d1.sa] = x[: d1.nu], x[d1.nu:], v, a
+        return other.project(out)
+
+    def project(self, y, tol: float = 1e-13) -> np.ndarray:
+        r"""Closest state (kinetic metric) with :math:`g(u) = 0` and :math:`g_u v = 0`."""
+        d, c = self.dyn, self.cell
+        y = y.copy()
+        nu = d.nu
+        for _ in range(8):
+            x = d.x_of(y)
+            R, Jc = c.residual_and_jacobian(x)
+            g = R[nu:]
+            if np.max(np.abs(g)) <= tol:
+                break
+            _, _, M = d.inertia_jacobians(y[d.su], y[d.sv], y[d.sa])
+            Gu = Jc[nu:, :nu]
+            A = np.block([[M, Gu.T], [Gu, np.zeros((Gu.shape[0], Gu.shape[0]))]])
+            sol = np.linalg.solve(A, np.concatenate([np.zeros(nu), -g]))
+            y[d.su] += sol[:nu]
+        else:
+            raise ConvergenceError(f"projection onto J = 1 after a transfer did not converge (|J - 1| = "
+                                   f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
+        x = d.x_of(y)
+        Jc = c.jacobian(x)
+        Gu = Jc[nu:, :nu]
+        _, _, M = d.inertia_jacobians(y[d.su], y[d.sv], y[d.sa])
+        A = np.block([[M, Gu.T], [Gu, np.zeros((Gu.shape[0], Gu.shape[0]))]])
+        sol = np.linalg.solve(A, np.concatenate([np.zeros(nu), -Gu @ y[d.sv]]))
+        y[d.sv] += sol[:nu]
+        return y
+
+    # ------------------------------------------------------------------ output
+    def snapshot(self, t, y) -> tuple:
+        c, d = self.cell, self.dyn
+        x = d.x_of(y)
+        L = c.L
+        zo = np.linspace(0.0, L / 2, N_Z_OUT)
+        fe = FieldEvaluator(c, x, t=[1.0])
+        s = fe.solve_z(zo)
+        h = np.sqrt(2 * fe.ev_cos("b", s))[0]
+        fm = FieldEvaluator(c, x, t=R_OUT**2)
+        sm = np.tile(c.s_of_Z(np.linspace(0.0, L / 2, N_ZM_OUT)), (len(R_OUT), 1))
+        pr = fm.primitives(sm)
+        r = R_OUT[:, None] * np.sqrt(2 * pr["b"])
+        return (float(t), {"h": h, "r": r, "z": pr["z"], "p": pr["p"]})
+
+
+def _snapshot_fields():
+    return {"h": ((N_Z_OUT,), "h0", "free-surface radius at z_out"),
+            "r": ((len(R_OUT), N_ZM_OUT), "h0", "current radius of the material points (R_out, Z_out)"),
+            "z": ((len(R_OUT), N_ZM_OUT), "h0", "current axial position of the material points"),
+            "p": ((len(R_OUT), N_ZM_OUT), "mu", "pressure at the material points")}
+
+
+def _initial_state(run: Run, amplitude, mode, seed):
+    a = check_range("amplitude", amplitude, 0.0, 1.0, lo_open=False)
+    N = run.N
+    if mode is not None:
+        k = check_integer("mode", mode, 1, "perturbation mode", max(1, N // 4))
+        coef = np.zeros(k)
+        coef[-1] = 1.0
+    else:
+        rng = np.random.default_rng(seed)
+        kmax = max(1, N // 8)
+        coef = rng.standard_normal(kmax) / np.arange(1, kmax + 1)
+        coef /= max(np.max(np.abs(np.cos(np.outer(np.linspace(0, np.pi, 1001), np.arange(1, kmax + 1))) @ coef)),
+                    1e-300)
+    return run.dyn.perturbed_state(a, coef)
+
+
+def _next_N(N: int) -> int:
+    return int(8 * math.ceil(1.25 * N / 8))
+
+
+def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list):
+    """Rebuild the map on the current state (and raise N) while the axial tail exceeds space_tol.
+    Returns the (possibly new) run and state, or (run, None) if nothing changed.
+
+    Only the axial tail drives it: the thread forms along z.  The radial tail (the last Legendre
+    coefficients in t) is no error measure at these scales -- measured on the alpha = 50
+    equilibrium: 5e-5 at n = 8 where r_min, r_max are right to 8e-9 -- and n stays as given."""
+    tails = run.tails(y)
+    if tails["axial"] <= space_tol:
+        return run, None
+    rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "tails_before": tails}
+    amap = map_from_state(run.cell, run.dyn.x_of(y))
+    N = run.N
+    while True:
+        new = Run(run.model, run.Oh, amap, run.n, N)
+        ynew = run.transfer_to(new, y)
+        tails = new.tails(ynew)
+        # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a few
+        # steps later; and a state whose tail has run far above it cannot be rescued by
+        # interpolation (its truncation error moves with it), hence checks at every step
+        if tails["axial"] <= REMAP_MARGIN * space_tol or (N == run.N and tails["axial"] <= space_tol):
+            break
+        if N >= N_max:
+            raise ConvergenceError(
+                f"the grid cannot follow the thread at t={t:.6g}: axial spectral tail {tails['axial']:.3g} above "
+                f"space_tol={space_tol:.3g} on the rebuilt map with N = N_max = {N_max}",
+                {"t": float(t), "tails": tails, "n": run.n, "N": N})
+        N = min(_next_N(N), N_max)
+    rec.update({"to": [new.n, new.N], "tails_after": tails})
+    remaps.append(rec)
+    return new, ynew
+
+
+def _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo):
+    return {"y": (yn, "mixed", "current state [u, v, a, p]"),
+            "y_prev": (ym1, "mixed", "previous accepted state (BDF2 history)"),
+            "y_jac": (yJ, "mixed", "state of the reused Newton matrix"),
+            "tinfo": (tinfo, "sqrt(rho h0^3/gamma)", "[t_n, t_(n-1), next step size, a0/dt of the Newton matrix]"),
+            "iinfo": (iinfo, "1", "[history length, accepted, rejected, Newton iterations, factorisations]"),
+            "grid": (np.array([run.n, run.N], dtype=np.int64), "1", "(n, N) of the current discretisation"),
+            "map": (run.map_coefficients, "h0", "Chebyshev coefficients of the current axial map Z(s)")}
+
+
+def _write_checkpoint(ef, arrays, extra):
+    ef.write_checkpoint(arrays, extra)
+
+
+def _peek_checkpoint(path):
+    """(n, N, map length) recorded in the checkpoint (validated afterwards by read_checkpoint)."""
+    from ...results._hdf5 import open_result
+
+    f = open_result(path, _KIND)
+    try:
+        name = "checkpoint" if "checkpoint" in f else "checkpoint_new"
+        c = f[name]
+        grid = np.array(c["grid"], dtype=np.int64)
+        nmap = int(c["map"].shape[0])
+    except (KeyError, OSError, ValueError, TypeError) as exc:
+        raise CheckpointError(f"{path}: holds no readable checkpoint ({exc})") from None
+    finally:
+        f.close()
+    if grid.shape != (2,):
+        raise CheckpointError(f"{path}: checkpoint grid has shape {grid.shape}, expected (2,)")
+    return int(grid[0]), int(grid[1]), nmap
+
+
+def _want_progress(progress):
+    from ..slender.timestepping import _want_progress as want
+
+    return want(progress)
+
+
+def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01, mode=1, seed=None, restart=None,
+           t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
+           checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-6,
+           space_tol=1e-6, remap_every=1, N_max=256, progress=None) -> AxisymmetricEvolution:
+    r"""Integrate the full axisymmetric equations (``equ1``, ``equ2``, ``eq:numstress``, ``stress_bc``,
+    ``kin_bc``) in time for any law.
+
+    Parameters
+    ----------
+    model : AxisymmetricModel
+        Material and a finite alpha.
+    Oh : float
+        Ohnesorge number :math:`\eta/\sqrt{\rho\gamma h_0}` (>= 0; the viscous stress
+        :math:`2\,\mathrm{Oh}\,\mathbf D` in units :math:`\gamma/h_0`).
+    length : float
+        Period L (units :math:`h_0`).
+    n, N : int
+        Radial nodes (>= 4) and initial axial nodes (>= 16) of the half cell; N grows when the
+        axial tail demands it.
+    boundary : {"periodic"}
+        A thread periodic in z with mirror planes at z = 0 and z = L/2.  (The paper's Fig. 1
+        set-up, "paper", is not available for the full model yet: a ValueError.)
+    amplitude, mode, seed : float, int or None, int or None
+        Initial state at rest, exactly incompressible: :math:`r = R\rho(Z)`,
+        :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)`, so
+        :math:`h^2 = 1 + a\,p + O(a^2)`: ``mode=k`` :math:`p = \cos(2\pi kZ/L)`; ``mode=None`` a
+        random mirror-symmetric smooth :math:`p` (``seed``), max |p| = 1.
+    restart : path, optional
+        Resume from the checkpoint of this file (bit for bit).
+    t_end, steady_tol : float
+        Stop at t_end, or when the largest generalised velocity and acceleration fall below
+        steady_tol (at least one must be finite / positive).
+    wall_time, max_steps : optional
+        Stop with a checkpoint after so many seconds or accepted steps.
+    output, overwrite : path or None, bool
+        HDF5 file with snapshots, diagnostics and checkpoints; an existing file is refused unless
+        ``overwrite`` (or it is the ``restart`` file).
+    checkpoint_every : int
+        Accepted steps between checkpoints.
+    snapshot_dt : float, optional
+        Time between stored snapshots (default: the initial and the final state only).
+    rtol, atol, dt, dt0, newton_tol : float
+        BDF2 local error tolerances (on the positions), fixed step (no adaptivity), first step,
+        Newton tolerance in the error-weighted norm (small: the constraint rows, hence the volume,
+        are exact only to it).
+    space_tol : float
+        Largest axial spectral tail of the displacement fields accepted (the spatial error
+        indicator, conservative: at the alpha = 50 equilibrium a tail of 1.7e-7 goes with errors
+        of 8e-9); above it the map is rebuilt on the current state, then N raised.
+    remap_every : int
+        Accepted steps between the tail checks (a multiple of it is where the checks happen, so
+        a restarted run makes the same decisions).
+    N_max : int
+        Largest N the adaptivity may reach before a ConvergenceError.
+    progress : bool or None
+        tqdm progress bar (None: on a terminal and not under CI).
+
+    Returns
+    -------
+    AxisymmetricEvolution
+
+    Raises
+    ------
+    ValueError
+        Bad parameters (named with their admissible range).
+    ConvergenceError
+        Step-size underflow, or a grid that cannot follow the thread within N_max.
+    CheckpointError
+        A restart file that is not a complete, intact checkpoint of the same run.
+    """
+    Oh = check_Oh(Oh)
+    L = check_range("length", length, 0.0)
+    if boundary not in BOUNDARIES:
+        raise ValueError(f"boundary={boundary!r}: the full axisymmetric model supports {BOUNDARIES} (the paper's "
+                         "Fig. 1 set-up 'paper' is available for the slender model only)")
+    n = check_integer("n", n, 4, "radial nodes", 40)
+    N = check_integer("N", N, 16, "axial nodes", 1024)
+    N_max = check_integer("N_max", N_max, N, "largest axial grid", 2048)
+    remap_every = check_integer("remap_every", remap_every, 1, "steps between tail checks")
+    checkpoint_every = check_integer("checkpoint_every", checkpoint_every, 1, "steps between checkpoints")
+    for name, val in (("rtol", rtol), ("atol", atol), ("dt0", dt0), ("newton_tol", newton_tol),
+                      ("space_tol", space_tol)):
+        check_range(name, val, 0.0)
+    steady_tol = check_range("steady_tol", steady_tol, 0.0, lo_open=False)
+    if dt is not None:
+        check_range("dt", dt, 0.0)
+    t_end = float(t_end)
+    if not t_end > 0:
+        raise ValueError(f"t_end={t_end!r} is outside the admissible range 0 < t_end <= inf")
+    if not (math.isfinite(t_end) or steady_tol > 0):
+        raise ValueError("an infinite t_end needs a steady_tol > 0")
+    if max_steps is not None:
+        check_integer("max_steps", max_steps, 0, "accepted steps")
+    if wall_time is not None:
+        check_range("wall_time", wall_time, 0.0)
+    if snapshot_dt is not None:
+        check_range("snapshot_dt", snapshot_dt, 0.0)
+    settings = {"rtol": float(rtol), "atol": float(atol), "dt_fixed": float(dt or 0.0), "newton_tol": float(newton_tol),
+                "space_tol": float(space_tol), "remap_every": int(remap_every)}
+    params = {"alpha": float(model.alpha), "Oh": float(Oh), "length": L, "n": n, "N": N, "boundary": boundary}
+
+    t0_wall = time.perf_counter()
+    fields = _snapshot_fields()
+    prior_diag = np.zeros((0, len(DIAG_NAMES)))
+    prior_snaps: list = []
+    remaps: list = []
+    if restart is not None:
+        nn, NN, nmap = _peek_checkpoint(restart)
+        probe = Run(model, Oh, AxialMap.uniform(L), nn, NN)
+        ntot = probe.dyn.n
+        ck = read_checkpoint(restart, _KIND, want=params, material=model.material,
+                             shapes={"y": ((ntot,), float), "y_prev": ((ntot,), float), "y_jac": ((ntot,), float),
+                                     "tinfo": ((4,), float), "iinfo": ((5,), np.int64), "grid": ((2,), np.int64),
+                                     "map": ((nmap,), float)}, snapshot_fields=fields)
+        a = ck["arrays"]
+        extra = ck["extra"]
+        for kk, v in settings.items():
+            if kk in extra and float(extra[kk]) != float(v):
+                raise CheckpointError(f"{restart}: checkpoint was written with {kk}={extra[kk]!r}, this run has {v!r}")
+        try:
+            run = Run(model, Oh, AxialMap(L, a["map"]), nn, NN)
+        except ValueError as exc:
+            raise CheckpointError(f"{restart}: checkpoint map is not a valid axial map ({exc})") from None
+        yn, ym1, yJ, tinfo, iinfo = a["y"], a["y_prev"], a["y_jac"], a["tinfo"], a["iinfo"]
+        probe_out = np.zeros(run.dyn.n)
+        if run.dyn.rhs(yn, probe_out) == 0:
+            raise CheckpointError(f"{restart}: checkpoint state is outside the equations' domain")
+        prior_diag = np.stack([ck["diag"][k] for k in DIAG_NAMES], axis=1) if len(ck["diag"]["t"]) else prior_diag
+        prior_snaps = ck["snaps"]
+        remaps = json.loads(extra.get("remaps", "[]"))
+        next_snap = float(extra.get("next_snapshot", np.inf))
+    else:
+        run = Run(model, Oh, AxialMap.uniform(L), n, N)
+        yn = _initial_state(run, amplitude, mode, seed)
+        ym1, yJ = yn.copy(), yn.copy()
+        tinfo = np.array([0.0, 0.0, float(dt0) if dt is None else float(dt), 0.0])
+        iinfo = np.zeros(5, dtype=np.int64)
+        iinfo[0] = 1
+        next_snap = float(snapshot_dt) if snapshot_dt else np.inf
+
+    ef = None
+    if output is not None:
+        same = restart is not None and Path(restart).resolve() == Path(output).resolve()
+        if not same and Path(output).exists() and not overwrite:
+            raise FileExistsError(f"output={str(output)!r} exists: pass overwrite=True to replace it, or "
+                                  "restart=output to continue that run")
+        zo = np.linspace(0.0, L / 2, N_Z_OUT)
+        if same:
+            ef = EvolutionFile.reopen(output, _KIND, fields, _DIAG_SPEC, prior_diag.shape[0], len(prior_snaps))
+        else:
+            ef = EvolutionFile.create(
+                output, _KIND, material=model.material, params={**params, **settings},
+                grids={"z_out": (zo, "h0", "current axial positions of the surface samples (half cell)"),
+                       "R_out": (R_OUT, "h0", "material radii of the field samples"),
+                       "Z_out": (np.linspace(0.0, L / 2, N_ZM_OUT), "h0", "material axial coordinates of the "
+                                 "field samples")},
+                snapshot_fields=fields, diagnostics=_DIAG_SPEC)
+            if restart is not None:
+                ef.append([prior_diag], prior_snaps)
+    rows: list = []
+    pending: list = []
+    snaps: list = []
+    snaps_buf: list = []
+    if restart is None:
+        rows.append(np.array([[0.0, 0.0, *run.dyn.diagnostics(yn), 0.0]]))
+        pending.append(rows[-1])
+        snaps.append(run.snapshot(0.0, yn))
+        snaps_buf.append(snaps[-1])
+    since_ckpt = 0
+    w = np.zeros(1)
+    iw = np.zeros(1, dtype=np.int64)
+    bar = None
+    if _want_progress(progress):
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=None if not math.isfinite(t_end) else t_end, unit="t", leave=False,
+                   desc=f"evolve (full) alpha={model.alpha:g} Oh={Oh:g}")
+    reason = None
+    dt_fixed = float(dt or 0.0)
+    buf = np.zeros((max(remap_every, 1), len(DIAG_NAMES)))
+    corr = np.zeros(1, dtype=np.int64)
+
+    def checkpoint():
+        ef.append(pending, snaps_buf)
+        _write_checkpoint(ef, _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo),
+                          {**settings, "next_snapshot": next_snap, "remaps": json.dumps(remaps)})
+
+    try:
+        while True:
+            left = remap_every - int(iinfo[1]) % remap_every
+            if max_steps is not None:
+                left = min(left, int(max_steps) - int(iinfo[1]))
+                if left <= 0:
+                    reason = "max_steps"
+                    break
+            left = min(left, checkpoint_every - since_ckpt)
+            t_before = tinfo[0]
+            dyn = run.dyn
+            corr = np.zeros(dyn.n, dtype=np.int64) if corr.shape[0] != dyn.n else corr
+            status, m = bdf2.advance(*run.callbacks(), w, iw, dyn.mass, dyn.steady_mask, dyn.error_mask, corr, yn,
+                                     ym1, yJ, tinfo, iinfo, t_end, next_snap, left, float(rtol), float(atol),
+                                     dt_fixed, float(steady_tol), float(newton_tol), buf)
+            if m:
+                rows.append(buf[:m].copy())
+                pending.append(rows[-1])
+                since_ckpt += m
+            if bar is not None:
+                bar.update(min(tinfo[0], t_end if math.isfinite(t_end) else tinfo[0]) - t_before)
+            if status == -1:
+                d = dyn.diagnostics(yn)
+                raise ConvergenceError(
+                    f"full time stepping failed at t={tinfo[0]:.6g}: step size underflow (Newton / error control); "
+                    "the state may have left the material's domain or the grid is too coarse",
+                    {"t": float(tinfo[0]), "dt": float(tinfo[2]), "steps": int(iinfo[1]), "rejected": int(iinfo[2]),
+                     "r_min": float(d[5]), "grid": [run.n, run.N], "tails": run.tails(yn)})
+            if status == 3:
+                snaps.append(run.snapshot(tinfo[0], yn))
+                snaps_buf.append(snaps[-1])
+                next_snap += max(1, math.floor((tinfo[0] - next_snap) / float(snapshot_dt)) + 1) * float(snapshot_dt)
+            if status in (1, 2):
+                reason = bdf2.STATUS[status]
+                break
+            if int(iinfo[1]) % remap_every == 0 and m:
+                new, ynew = _adapt(run, yn, float(space_tol), N_max, tinfo[0], iinfo[1], remaps)
+                if ynew is not None:
+                    run = new
+                    yn = ynew
+                    ym1, yJ = yn.copy(), yn.copy()
+                    iinfo[0] = 1  # restart the BDF2 history (one BDF1 step) on the new grid
+                    tinfo[3] = 0.0
+            if since_ckpt >= checkpoint_every:
+                if ef is not None:
+                    checkpoint()
+                pending, snaps_buf = [], []
+                since_ckpt = 0
+            if wall_time is not None and time.perf_counter() - t0_wall > float(wall_time):
+                reason = "wall_time"
+                break
+    except BaseException:
+        if ef is not None:
+            ef.close()
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    if not snaps or snaps[-1][0] != float(tinfo[0]):
+        snaps.append(run.snapshot(tinfo[0], yn))
+        snaps_buf.append(snaps[-1])
+    tails = run.tails(yn)
+    est = float(tails["axial"])
+    stats = {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
+             "factorisations": int(iinfo[4]), "wall_s": time.perf_counter() - t0_wall, "final_grid": [run.n, run.N],
+             "unknowns": int(run.cell.n_dof), "tails": tails}
+    if ef is not None:
+        checkpoint()
+        ef.f.attrs["status"] = str(reason)
+        ef.f.attrs["stats"] = json.dumps(stats)
+        ef.f.attrs["remaps"] = json.dumps(remaps)
+        ef.f.attrs["error_estimate"] = est
+        ef.close()
+    new_diag = np.concatenate(rows, axis=0) if rows else np.zeros((0, len(DIAG_NAMES)))
+    diag = np.concatenate([prior_diag, new_diag], axis=0)
+    st = list(prior_snaps) + list(snaps)
+    col = {k: diag[:, i].copy() for i, k in enumerate(DIAG_NAMES)}
+    return AxisymmetricEvolution(
+        z_out=np.linspace(0.0, L / 2, N_Z_OUT), h=st[-1][1]["h"], R_out=R_OUT.copy(),
+        Z_out=np.linspace(0.0, L / 2, N_ZM_OUT), t=col["t"], free_energy=col["free_energy"], kinetic=col["kinetic"],
+        dissipation=col["dissipation"], volume=col["volume"], vmax=col["vmax"], r_min=col["r_min"],
+        r_max=col["r_max"], dt=col["dt"], snapshot_t=np.array([s[0] for s in st]),
+        snapshot_h=np.array([s[1]["h"] for s in st]), snapshot_r=np.array([s[1]["r"] for s in st]),
+        snapshot_z=np.array([s[1]["z"] for s in st]), snapshot_p=np.array([s[1]["p"] for s in st]),
+        error_estimate=est, tolerance=float(space_tol), remaps=remaps, status=reason,
+        params={**params, "material": model.material.to_dict()}, stats=stats,
+        path=None if output is None else str(output), material=model.material,
+        parameters={**model.parameters, "Oh": float(Oh)})

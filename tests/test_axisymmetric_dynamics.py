@@ -1,0 +1,251 @@
+"""Full axisymmetric dynamics: the semi-discrete identities, the linear growth rate, the relaxation to
+the periodic equilibrium, the invariants, restarts and bad input.
+
+References are independent of the time stepper: the growth rate of the collocation eigenproblem
+(`m.growth_rate`), the Newton equilibrium (`m.periodic_state`), exact identities of the
+semi-discrete Lagrangian (power of the inertia and viscous forces), finite differences.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import capelastic as ce
+from capelastic.models.axisymmetric_cell import AxisymmetricCell
+from capelastic.models.axisymmetric_dynamics import AxisymmetricDynamics
+from capelastic.models.axisymmetric_grid import AxialMap
+
+EPS = np.finfo(float).eps
+
+
+@pytest.fixture(scope="module")
+def nh10():
+    return ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+
+
+def _random_state(dyn, rng, amp=0.1):
+    y = dyn.perturbed_state(amp, [1.0, 0.3])
+    y[dyn.su] += 1e-3 * rng.standard_normal(dyn.nu)
+    y[dyn.sv] = 1e-2 * rng.standard_normal(dyn.nu)
+    y[dyn.sa] = 1e-2 * rng.standard_normal(dyn.nu)
+    return y
+
+
+@pytest.fixture(scope="module")
+def small(nh10):
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, 20)
+    return AxisymmetricDynamics(cell, 0.7)
+
+
+# --------------------------------------------------------------------------- semi-discrete identities
+def test_newton_matrix_is_the_derivative_of_the_momentum_rows(small):
+    """Finite differences of the momentum rows in u, v, a against the assembled blocks, and the
+    one-pass reduced matrix against the blocks."""
+    dyn = small
+    rng = np.random.default_rng(1)
+    y = _random_state(dyn, rng)
+    Ku, Kv, M, mp, gu = dyn.jacobian_blocks(y)
+    for sl, K in ((dyn.su, Ku), (dyn.sv, Kv), (dyn.sa, M)):
+        d = rng.standard_normal(dyn.nu)
+        e = 1e-6
+        yp, ym = y.copy(), y.copy()
+        yp[sl] += e * d
+        ym[sl] -= e * d
+        fd = (dyn.momentum(yp)[0] - dyn.momentum(ym)[0]) / (2 * e)
+        assert np.abs(fd - K @ d).max() < 1e-7 * np.abs(fd).max()
+    c = 7.3
+    A, apply = dyn.newton_matrix(y, c)
+    nu = dyn.nu
+    assert np.abs(A[:nu, :nu] - (Ku + c * Kv + c * c * M)).max() < 1e-13 * np.abs(A).max()
+    assert np.array_equal(A[:nu, nu:], mp) and np.array_equal(A[nu:, :nu], gu)
+    ru, rv = rng.standard_normal(nu), rng.standard_normal(nu)
+    assert np.abs(apply(ru, rv) - (Kv @ ru + M @ (c * ru + rv))).max() < 1e-12 * np.abs(apply(ru, rv)).max()
+
+
+def test_power_of_inertia_and_viscous_forces(small):
+    """v . (Lagrange terms of T) = dT/dt along (u + t v, v + t a), and v . (viscous force) = 2 R
+    (the dissipation rate): the identities behind the discrete energy law."""
+    dyn = small
+    rng = np.random.default_rng(2)
+    y = _random_state(dyn, rng)
+    u, v, a, _ = dyn.split(y)
+
+    def T(uu, vv):
+        yy = y.copy()
+        yy[dyn.su], yy[dyn.sv] = uu, vv
+        return dyn.diagnostics(yy)[2] * dyn.alpha / 4  # back to the half cell, mu h0^3
+
+    e = 1e-5
+    dT = (T(u + e * v, v + e * a) - T(u - e * v, v - e * a)) / (2 * e)
+    assert v @ dyn.inertia(u, v, a) == pytest.approx(dT, rel=1e-8)
+    diss_half = dyn.diagnostics(y)[3] * dyn.alpha / 4
+    assert v @ dyn.viscous(u, v) == pytest.approx(diss_half, rel=1e-12)
+
+
+def test_perturbed_state_is_exactly_incompressible(small):
+    dyn = small
+    y = dyn.perturbed_state(0.2, [1.0, -0.5, 0.25])
+    con = dyn.momentum(y)[1]
+    assert np.abs(con).max() < 1e-14
+    assert dyn.diagnostics(y)[0] == pytest.approx(20.0, rel=1e-14)  # volume per period = L
+
+
+# --------------------------------------------------------------------------- linear regime
+def _measured_rate(run, t_from):
+    sel = run.t >= t_from
+    amp = np.log(run.r_max[sel] - run.r_min[sel])
+    return np.polyfit(run.t[sel], amp, 1)[0]
+
+
+def test_linear_growth_rate_matches_the_eigenproblem(nh10):
+    """A 1e-6 single mode grows at the full model's growth rate (collocation eigenproblem), not the
+    slender one (which differs by 1.5e-3 here)."""
+    q, Oh = 0.3, 1.0
+    run = nh10.evolve(Oh=Oh, length=2 * math.pi / q, n=6, N=16, amplitude=1e-6, mode=1, t_end=60.0, rtol=1e-7,
+                      atol=1e-12, steady_tol=0.0)
+    rate = _measured_rate(run, 40.0)
+    exact = nh10.growth_rate(q, Oh)
+    assert rate == pytest.approx(exact, rel=1e-3)
+    slender = ce.SlenderModel(ce.NeoHookean(), 10.0).growth_rate(q, Oh)
+    assert abs(rate - exact) < 0.2 * abs(slender - exact)
+    assert np.abs(run.volume - run.volume[0]).max() < 1e-10 * run.volume[0]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("alpha", [10.0, 50.0])
+@pytest.mark.parametrize("Oh", [0.1, 1.0, 10.0])
+def test_linear_growth_rate_band(alpha, Oh):
+    m = ce.AxisymmetricModel(ce.NeoHookean(), alpha)
+    qm = m.cutoff(Oh) if hasattr(m, "cutoff") else 0.9
+    for frac in (0.25, 0.5, 0.75):
+        q = frac * float(qm)
+        exact = m.growth_rate(q, Oh)
+        t_end = min(12.0 / exact, 400.0)
+        run = m.evolve(Oh=Oh, length=2 * math.pi / q, n=8, N=16, amplitude=1e-7, mode=1, t_end=t_end, rtol=1e-8,
+                       atol=1e-13, steady_tol=0.0)
+        assert _measured_rate(run, 0.6 * t_end) == pytest.approx(exact, rel=1e-3)
+
+
+# --------------------------------------------------------------------------- nonlinear
+def test_periodic_cell_relaxes_to_the_periodic_equilibrium(nh10):
+    """From a 1 % mode-1 perturbation one wavelength ends at m.periodic_state(L) within the run's
+    own error estimate, with the grid rebuilt on the forming thread (no a-priori map); energy never
+    increases, the volume stays L."""
+    L = 24.843762769215  # the full model's fastest wavelength at Oh = 1
+    ref = nh10.periodic_state(L)
+    run = nh10.evolve(Oh=1.0, length=L, n=8, N=32, amplitude=0.01, mode=1, steady_tol=1e-6, rtol=1e-5,
+                      space_tol=1e-5)
+    assert run.status == "steady"
+    assert run.remaps, "the map must follow the thread"
+    err = max(abs(run.final_r_min - ref.r_min), abs(run.final_r_max - ref.r_max))
+    assert err < max(run.error_estimate, 1e-6)
+    assert err < 1e-5
+    E = run.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max())
+    assert np.abs(run.volume - L).max() < 1e-10 * L
+
+
+def test_gent_runs_and_keeps_the_invariants():
+    m = ce.AxisymmetricModel(ce.Gent(Jm=10.0), 20.0)
+    run = m.evolve(Oh=1.0, length=16.0, n=6, N=16, amplitude=0.05, mode=1, t_end=30.0)
+    E = run.energy
+    assert np.all(np.diff(E) <= 1e-10 * np.abs(E).max())
+    assert np.abs(run.volume - 16.0).max() < 1e-10 * 16.0
+    assert run.r_max[-1] > run.r_max[0]  # the mode grows (alpha = 20 is above the onset)
+
+
+# --------------------------------------------------------------------------- files and restarts
+_RESTART_KW = dict(Oh=1.0, length=14.0, n=6, N=16, amplitude=0.3, mode=1, t_end=6.0, space_tol=1e-9,
+                   remap_every=5, checkpoint_every=15)
+
+
+def test_restart_reproduces_the_uninterrupted_run(nh10, tmp_path):
+    """Stopped by max_steps between remaps and resumed from the file: bit-identical to one run,
+    through map rebuilds."""
+    full = nh10.evolve(output=tmp_path / "full.h5", **_RESTART_KW)
+    assert full.remaps
+    part = nh10.evolve(output=tmp_path / "part.h5", max_steps=23, **_RESTART_KW)
+    assert part.status == "max_steps"
+    res = nh10.evolve(output=tmp_path / "part.h5", restart=tmp_path / "part.h5", **_RESTART_KW)
+    for k in ("t", "r_min", "r_max", "free_energy", "kinetic", "volume"):
+        assert np.array_equal(getattr(res, k), getattr(full, k)), k
+    assert np.array_equal(res.h, full.h)
+    back = ce.read_result(tmp_path / "part.h5")
+    assert isinstance(back, ce.AxisymmetricEvolution)
+    assert np.array_equal(back.t, full.t) and np.array_equal(back.snapshot_h[-1], full.snapshot_h[-1])
+    assert set(full.snapshot_t) <= set(back.snapshot_t)  # plus the snapshot at the interruption
+    assert back.error_estimate == full.error_estimate and back.tolerance == full.tolerance
+    assert len(back.remaps) == len(full.remaps)
+
+
+@pytest.mark.slow
+def test_killed_run_resumes_exactly(nh10, tmp_path):
+    """SIGKILL at the third checkpoint: the resumed run is bit-identical."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import textwrap
+
+    if not hasattr(signal, "SIGKILL"):
+        pytest.skip("needs SIGKILL")
+    path = tmp_path / "killed.h5"
+    code = textwrap.dedent(f"""
+        import os, signal
+        import capelastic as ce
+        from capelastic.solvers.axisymmetric import dynamics as D
+        orig, calls = D._write_checkpoint, [0]
+        def wrapped(*a, **k):
+            calls[0] += 1
+            if calls[0] == 3:
+                os.kill(os.getpid(), signal.SIGKILL)
+            return orig(*a, **k)
+        D._write_checkpoint = wrapped
+        ce.AxisymmetricModel(ce.NeoHookean(), 10.0).evolve(output={str(path)!r}, **{_RESTART_KW!r})
+    """)
+    p = subprocess.run([sys.executable, "-c", code], env=dict(os.environ), capture_output=True)
+    assert p.returncode == -signal.SIGKILL, p.stderr.decode()[-2000:]
+    res = nh10.evolve(output=path, restart=path, **_RESTART_KW)
+    full = nh10.evolve(output=tmp_path / "full.h5", **_RESTART_KW)
+    assert np.array_equal(res.t, full.t) and np.array_equal(res.energy, full.energy)
+    assert np.array_equal(res.h, full.h)
+
+
+def test_restart_refuses_a_different_run(nh10, tmp_path):
+    path = tmp_path / "a.h5"
+    nh10.evolve(output=path, max_steps=5, **_RESTART_KW)
+    kw = dict(_RESTART_KW, Oh=2.0)
+    with pytest.raises(ce.CheckpointError, match="Oh"):
+        nh10.evolve(output=path, restart=path, **kw)
+
+
+# --------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize("kw,match", [
+    (dict(boundary="paper"), "boundary"),
+    (dict(n=3), "n=3"),
+    (dict(N=8), "N=8"),
+    (dict(amplitude=1.0), "amplitude"),
+    (dict(length=-1.0), "length"),
+    (dict(Oh=-1.0), "Oh"),
+    (dict(mode=0), "mode"),
+    (dict(rtol=0.0), "rtol"),
+    (dict(space_tol=float("nan")), "space_tol"),
+    (dict(t_end=np.inf, steady_tol=0.0), "steady_tol"),
+])
+def test_bad_input(nh10, kw, match):
+    base = dict(Oh=1.0, length=10.0, n=6, N=16, t_end=1.0)
+    base.update(kw)
+    with pytest.raises(ValueError, match=match):
+        nh10.evolve(**base)
+
+
+def test_liquid_and_existing_output_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="alpha"):
+        ce.AxisymmetricModel(ce.NeoHookean(), math.inf).evolve(Oh=1.0, length=10.0, t_end=1.0)
+    p = tmp_path / "x.h5"
+    p.write_bytes(b"")
+    with pytest.raises(FileExistsError):
+        ce.AxisymmetricModel(ce.NeoHookean(), 10.0).evolve(Oh=1.0, length=10.0, t_end=1.0, output=p)
