@@ -119,9 +119,9 @@ def test_linear_growth_rate_matches_the_eigenproblem(nh10):
 @pytest.mark.parametrize("Oh", [0.1, 1.0, 10.0])
 def test_linear_growth_rate_band(alpha, Oh):
     m = ce.AxisymmetricModel(ce.NeoHookean(), alpha)
-    qm = m.cutoff(Oh) if hasattr(m, "cutoff") else 0.9
+    qm = float(m.cutoff())  # the marginal wavenumber (static: independent of Oh)
     for frac in (0.25, 0.5, 0.75):
-        q = frac * float(qm)
+        q = frac * qm
         exact = m.growth_rate(q, Oh)
         t_end = min(12.0 / exact, 400.0)
         run = m.evolve(Oh=Oh, length=2 * math.pi / q, n=8, N=16, amplitude=1e-7, mode=1, t_end=t_end, rtol=1e-8,
@@ -249,3 +249,20 @@ def test_liquid_and_existing_output_are_refused(tmp_path):
     p.write_bytes(b"")
     with pytest.raises(FileExistsError):
         ce.AxisymmetricModel(ce.NeoHookean(), 10.0).evolve(Oh=1.0, length=10.0, t_end=1.0, output=p)
+
+
+def test_cli_evolve_axisymmetric(tmp_path, capsys):
+    import json
+
+    from capelastic.cli import main
+
+    out = tmp_path / "run.h5"
+    argv = ["evolve", "--model", "axisymmetric", "--alpha", "10", "--Oh", "1", "--length", "14", "--n", "6", "--N",
+            "16", "--mode", "1", "--amplitude", "0.05", "--t-end", "3", "-o", str(out), "--json"]
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    back = ce.read_result(out)
+    assert d["status"] == "t_end" and d["r_max"] == back.final_r_max and d["volume_drift"] < 1e-10
+    assert main(["evolve", "--model", "axisymmetric", "--alpha", "10", "--Oh", "1", "--boundary", "paper", "-o",
+                 str(tmp_path / "p.h5"), "--json"]) == 2
+    assert "periodic" in json.loads(capsys.readouterr().out)["message"]

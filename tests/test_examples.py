@@ -340,3 +340,14 @@ def test_fig3_full_markers(tmp_path):
     res = mod.main(out=str(tmp_path / "f.png"), quick=True, full=True)
     assert (tmp_path / "f.png").stat().st_size > 10_000
     assert list(res["full_alpha"]) == [10.0] and res["full_r_min"][0] < 1 < res["full_r_max"][0]
+
+
+def test_fig1_full_dynamics(tmp_path_factory):
+    """The quick path (alpha = 10): the full dynamics ends at the full periodic equilibrium of the
+    same period (Newton, an independent route) to its tolerance, not at the slender state."""
+    res = run("fig1_full_dynamics", tmp_path_factory)[10.0]
+    r, eq, sl = res["run"], res["eq"], res["slender"]
+    assert r.status == "steady"
+    assert abs(r.final_r_min - eq.r_min) < 1e-4 and abs(r.final_r_max - eq.r_max) < 1e-4
+    assert abs(r.final_r_max - sl.h_max) > abs(r.final_r_max - eq.r_max)
+    assert np.abs(r.volume - res["L"]).max() < 1e-10 * res["L"]

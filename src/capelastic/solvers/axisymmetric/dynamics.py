@@ -94,7 +94,7 @@ class Run:
             # the position constraint (hence the volume) to rounding, not just to the Newton
             # tolerance: Newton steps on g(u) = 0 alone with the factored matrix
             changed = 0
-            for _ in range(4):
+            for _ in range(12):  # contracts at the staleness of the factored matrix
                 g = dyn.constraint(y)
                 if g is None:
                     return changed
@@ -276,7 +276,7 @@ def _want_progress(progress):
 
 def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01, mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
-           checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-6,
+           checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-3,
            space_tol=1e-6, remap_every=1, N_max=256, progress=None) -> AxisymmetricEvolution:
     r"""Integrate the full axisymmetric equations (``equ1``, ``equ2``, ``eq:numstress``, ``stress_bc``,
     ``kin_bc``) in time for any law.
@@ -317,8 +317,9 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
         Time between stored snapshots (default: the initial and the final state only).
     rtol, atol, dt, dt0, newton_tol : float
         BDF2 local error tolerances (on the positions), fixed step (no adaptivity), first step,
-        Newton tolerance in the error-weighted norm (small: the constraint rows, hence the volume,
-        are exact only to it).
+        Newton tolerance in the error-weighted norm.  The constraint rows (hence the volume) do not
+        depend on it: after each accepted step they are restored to 1e-13 by Newton steps on the
+        constraint alone (the controller's ``project``).
     space_tol : float
         Largest axial spectral tail of the displacement fields accepted (the spatial error
         indicator, conservative: at the alpha = 50 equilibrium a tail of 1.7e-7 goes with errors

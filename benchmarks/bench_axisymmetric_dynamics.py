@@ -1,0 +1,98 @@
+"""Benchmark: full axisymmetric dynamics (``AxisymmetricModel.evolve``), run time against error.
+
+Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_axisymmetric_dynamics.py [--quick]
+
+Case (issue 10): neo-Hookean, alpha = 50, Oh = 1, one period L = 2 pi / q* of the full model
+(16.7666341307), from a 1 % mode-1 perturbation at rest to the steady state (max generalised
+velocity and acceleration < 1e-7).  Error: max |r - r_ref| over the final r_min and r_max, with
+r_ref from ``periodic_state(L)`` (Newton on the same equations, an independent route: estimate
+4e-10, checked against spectral elements to 1e-11 in bench_axisymmetric_equilibria).
+
+Compared, in the same run:
+
+* capelastic: the map rebuilt on the current surface as the thread forms (``space_tol``), BDF2
+  with ``rtol``; no knowledge of the final shape;
+* the baseline a user would write first: the same discretisation and stepper on a fixed uniform
+  map (``space_tol=1``: never rebuilt), at larger N.
+* The issue's finite-element peer (DOLFINx, Taylor-Hood P2/P1 on a mesh graded by the *known* final
+  profile: 18 s for 4e-7, 88 s for 3e-8, uniform mesh 4e-3 off) was measured on another machine;
+  DOLFINx is not installed here, so its numbers are quoted, not measured.
+
+Then the linear growth rate measured from a 1e-6 mode (q = 2 pi / L) against the eigenproblem
+(``m.growth_rate``; the issue quotes the exact 0.0993824).  Benchmarks are not tests: nothing is
+asserted.
+"""
+
+import math
+import sys
+import time
+
+import numpy as np
+
+import capelastic as ce
+
+ALPHA, OH = 50.0, 1.0
+GOAL_ERR, GOAL_TIME = 4e-7, 4.0
+
+
+def run_case(m, L, ref, **kw):
+    t0 = time.perf_counter()
+    try:
+        r = m.evolve(Oh=OH, length=L, amplitude=0.01, mode=1, steady_tol=1e-7, **kw)
+    except ce.CapelasticError as exc:
+        return time.perf_counter() - t0, math.nan, None, str(exc)[:80]
+    wall = time.perf_counter() - t0
+    err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))
+    return wall, err, r, ""
+
+
+def main(quick=False):
+    m = ce.AxisymmetricModel(ce.NeoHookean(), ALPHA)
+    L = 2 * math.pi / m.fastest_mode(OH).q
+    ref = m.periodic_state(L)
+    print(f"alpha = {ALPHA:g}, Oh = {OH:g}, L = {L:.10f}; reference r_min = {ref.r_min:.10f}, "
+          f"r_max = {ref.r_max:.10f} (estimate {ref.error_estimate:.1e})")
+    # warm the kernels (constitutive module load) outside the timings
+    m.evolve(Oh=OH, length=L, n=6, N=16, amplitude=0.01, mode=1, t_end=0.1)
+    cases = [("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3)),
+             ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3))]
+    if not quick:
+        cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4)),
+                  ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3)),
+                  ("uniform map", dict(n=8, N=96, space_tol=1.0, rtol=1e-3))]
+    print(f"\n{'method':12s} {'settings':34s} {'time s':>8s} {'error':>9s} {'steps':>6s} {'LU':>5s} "
+          f"{'final (n, N)':>12s} {'rebuilds':>8s} {'t_steady':>9s}")
+    rows = []
+    for name, kw in cases:
+        wall, err, r, msg = run_case(m, L, ref, **kw)
+        label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k in ("N", "space_tol", "rtol"))
+        if r is None:
+            print(f"{name:12s} {label:34s} {wall:8.1f}   failed: {msg}")
+            continue
+        s = r.stats
+        rows.append((name, label, wall, err))
+        print(f"{name:12s} {label:34s} {wall:8.1f} {err:9.2e} {s['accepted']:6d} {s['factorisations']:5d} "
+              f"{str(tuple(s['final_grid'])):>12s} {len(r.remaps):8d} {r.t[-1]:9.3g}")
+    best = [w for n_, _, w, e in rows if n_ == "capelastic" and e <= GOAL_ERR]
+    if best:
+        t = min(best)
+        print(f"\ngoal: error <= {GOAL_ERR:g} in <= {GOAL_TIME:g} s (5x the quoted peer's 18 s): "
+              f"{'met' if t <= GOAL_TIME else 'NOT met'} ({t:.1f} s; {18.0 / t:.2g}x the quoted peer)")
+    else:
+        print(f"\ngoal: error <= {GOAL_ERR:g}: not reached by any capelastic setting above")
+
+    # linear growth rate at q = 2 pi / L
+    q = 2 * math.pi / L
+    t0 = time.perf_counter()
+    r = m.evolve(Oh=OH, length=L, n=8, N=16, amplitude=1e-6, mode=1, t_end=80.0, rtol=1e-7, atol=1e-12,
+                 steady_tol=0.0)
+    wall = time.perf_counter() - t0
+    sel = r.t >= 50.0
+    rate = np.polyfit(r.t[sel], np.log(r.r_max[sel] - r.r_min[sel]), 1)[0]
+    exact = m.growth_rate(q, OH)
+    print(f"\nlinear growth rate at q = {q:.6f}: measured {rate:.7f}, eigenproblem {exact:.7f} "
+          f"(relative error {abs(rate - exact) / exact:.1e}; the quoted peer: 6e-4), {wall:.1f} s")
+
+
+if __name__ == "__main__":
+    main(quick="--quick" in sys.argv)

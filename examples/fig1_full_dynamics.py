@@ -1,0 +1,89 @@
+"""Stationary states of the full axisymmetric dynamics (the paper's 3-D numerics, Fig. 1 style).
+
+The paper time-steps the full problem (inertia, the viscous stress of ``eq:numstress``, surface
+tension) from a perturbed cylinder to its stationary pattern.  Here: one period of the full model's
+fastest wavelength 2 pi / q* (a periodic cell, mirror-symmetric about the bead and the neck), Oh = 1,
+from a 1 % mode-1 perturbation at rest, for alpha = 10, 50, 100; the axial map is rebuilt on the
+current surface as the thread forms.  Plotted like the paper (profiles mirrored about the axis,
+stacked by alpha, three periods shown), with the final radii next to the full equilibrium of the
+same period (``periodic_state``) and the slender selected state.
+
+Not the paper's Fig. 1 domain: L = 100 with symmetry at z = 0 and no slip at z = L ("paper"
+boundary) is available for the slender model only (examples/fig1_final_profiles.py); the full
+model runs periodic cells (docs/axisymmetric-dynamics.md).
+
+Run time (2 cores): about 10 s (alpha = 10), 1 min (alpha = 50), several minutes (alpha = 100);
+``--quick`` (alpha = 10, looser tolerances, about 10 s) is what the tests use.
+
+Usage:  python examples/fig1_full_dynamics.py [out.png] [--quick]
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+
+import capelastic as ce
+
+# --------------------------------------------------------------------------- Parameters
+OH = 1.0
+ALPHAS_FULL = [10.0, 50.0, 100.0]
+ALPHAS_QUICK = [10.0]
+
+# --------------------------------------------------------------------------- Material
+material = ce.NeoHookean()
+
+
+def main(out="fig1_full_dynamics.png", quick=False):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    alphas = ALPHAS_QUICK if quick else ALPHAS_FULL
+    tol = dict(space_tol=1e-5, rtol=1e-3, steady_tol=1e-5) if quick else dict(space_tol=1e-6, rtol=1e-3,
+                                                                               steady_tol=1e-7)
+    results = {}
+    for alpha in alphas:
+        # ------------------------------------------------------------------- Model
+        model = ce.AxisymmetricModel(material, alpha)
+        L = 2 * math.pi / model.fastest_mode(OH).q
+        # ------------------------------------------------------------------- Solve
+        run = model.evolve(Oh=OH, length=L, n=8, N=32, amplitude=0.01, mode=1, snapshot_dt=L, **tol)
+        eq = model.periodic_state(L)
+        sl = ce.SlenderModel(material, alpha).selected_state(OH)
+        results[alpha] = dict(run=run, eq=eq, slender=sl, L=L)
+        print(f"alpha={alpha:6g}: {run.status} at t={run.t[-1]:.4g} ({run.stats['accepted']} steps, "
+              f"{run.stats['wall_s']:.1f} s, grid {tuple(run.stats['final_grid'])}, {len(run.remaps)} map rebuilds): "
+              f"r_min={run.final_r_min:.8f} (equilibrium {eq.r_min:.8f}, slender {sl.h_min:.6f}), "
+              f"r_max={run.final_r_max:.8f} (equilibrium {eq.r_max:.8f}, slender {sl.h_max:.6f})")
+    # ----------------------------------------------------------------------- Plot
+    fig, axes = plt.subplots(len(alphas), 1, figsize=(8, 1.6 * len(alphas) + 0.6), squeeze=False)
+    for ax, alpha in zip(axes[:, 0], alphas):
+        res = results[alpha]
+        run, L = res["run"], res["L"]
+        z, h = run.z_out, run.h
+        # one period from the half cell (mirror), then three periods
+        zp = np.concatenate([-z[::-1], z[1:]])
+        hp = np.concatenate([h[::-1], h[1:]])
+        for k in (-1, 0, 1):
+            ax.fill_between(zp + k * L, -hp, hp, color="tab:green", alpha=0.35, lw=0)
+            ax.plot(zp + k * L, hp, "k-", lw=0.8)
+            ax.plot(zp + k * L, -hp, "k-", lw=0.8)
+        ax.set_aspect("equal")
+        ax.set_xlim(-1.5 * L, 1.5 * L)
+        ax.set_ylabel(f"alpha = {alpha:g}")
+        ax.set_yticks([])
+    axes[-1, 0].set_xlabel("z / h0")
+    fig.suptitle(f"full axisymmetric dynamics, stationary states (Oh = {OH:g}, one fastest wavelength)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+    return results
+
+
+if __name__ == "__main__":
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    main(out=args[0] if args else "fig1_full_dynamics.png", quick="--quick" in sys.argv)
