@@ -397,6 +397,14 @@ class AxisymmetricCell:
         g = self._grad_fields(loc)
         return self.pack(g["b"], g["w"], g["p"]), self._assemble(loc)
 
+    def constraint_jacobian(self, x) -> np.ndarray:
+        """Rows of the constraint (J - 1 per pressure mode) differentiated with respect to the
+        displacement unknowns (the p-u block of :meth:`jacobian`, assembled alone: cheaper)."""
+        loc = self._local(x, 2)
+        only = {"e": {}, "s": {}, "p": {"Hup": loc["p"]["Hup"]}}
+        sl = self.field_slices()["p"]
+        return self._assemble(only)[sl, : sl.start]
+
     def jacobian(self, x):
         return self.residual_and_jacobian(x)[1]
 

@@ -158,6 +158,18 @@ class AxisymmetricDynamics:
                 M[np.ix_(idx, idx)] = (self.Vz.T * dw[:, k]) @ self.Vz
         return M
 
+    def mass_inverse(self, u) -> np.ndarray:
+        """Inverse of the kinetic mass matrix (block diagonal in s: inverted block by block)."""
+        be = self.Vb @ self._fields(u)["b"]
+        db = self.alpha * self.cw * self.te / (2 * be)
+        dw = np.broadcast_to(self.alpha * self.cwz, self.cwz.shape)
+        Mi = np.zeros((self.nu, self.nu))
+        for k, idx in enumerate(self._ib):
+            Mi[np.ix_(idx, idx)] = np.linalg.inv((self.Vb.T * db[:, k]) @ self.Vb)
+        for k, idx in enumerate(self._iw):
+            Mi[np.ix_(idx, idx)] = np.linalg.inv((self.Vz.T * dw[:, k]) @ self.Vz)
+        return Mi
+
     def inertia_jacobians(self, u, v, a):
         """(d/du, d/dv, d/da) of :meth:`inertia` (dense, block-diagonal in s)."""
         be, vbe, abe, _, _ = self._kinetic_points(u, v, a)

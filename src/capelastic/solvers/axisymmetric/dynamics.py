@@ -132,31 +132,27 @@ class Run:
         return other.project(out)
 
     def project(self, y, tol: float = 1e-13) -> np.ndarray:
-        r"""Closest state (kinetic metric) with :math:`g(u) = 0` and :math:`g_u v = 0`."""
+        r"""Closest state (kinetic metric M) with :math:`g(u) = 0` and :math:`g_u v = 0`:
+        :math:`\delta u = -M^{-1}G^T(GM^{-1}G^T)^{-1}g` (Newton), then the same for :math:`Gv`.  M is
+        block diagonal in s, so only the Schur complement (pressure-sized) is factored."""
         d, c = self.dyn, self.cell
         y = y.copy()
-        nu = d.nu
+        g = None
         for _ in range(8):
             x = d.x_of(y)
-            R, Jc = c.residual_and_jacobian(x)
-            g = R[nu:]
+            g = c.residual(x)[d.nu:]
             if np.max(np.abs(g)) <= tol:
                 break
-            _, _, M = d.inertia_jacobians(y[d.su], y[d.sv], y[d.sa])
-            Gu = Jc[nu:, :nu]
-            A = np.block([[M, Gu.T], [Gu, np.zeros((Gu.shape[0], Gu.shape[0]))]])
-            sol = np.linalg.solve(A, np.concatenate([np.zeros(nu), -g]))
-            y[d.su] += sol[:nu]
+            G = c.constraint_jacobian(x)
+            MiGt = d.mass_inverse(y[d.su]) @ G.T
+            y[d.su] -= MiGt @ np.linalg.solve(G @ MiGt, g)
         else:
             raise ConvergenceError(f"projection onto J = 1 after a transfer did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
         x = d.x_of(y)
-        Jc = c.jacobian(x)
-        Gu = Jc[nu:, :nu]
-        _, _, M = d.inertia_jacobians(y[d.su], y[d.sv], y[d.sa])
-        A = np.block([[M, Gu.T], [Gu, np.zeros((Gu.shape[0], Gu.shape[0]))]])
-        sol = np.linalg.solve(A, np.concatenate([np.zeros(nu), -Gu @ y[d.sv]]))
-        y[d.sv] += sol[:nu]
+        G = c.constraint_jacobian(x)
+        MiGt = d.mass_inverse(y[d.su]) @ G.T
+        y[d.sv] -= MiGt @ np.linalg.solve(G @ MiGt, G @ y[d.sv])
         return y
 
     # ------------------------------------------------------------------ output
@@ -494,10 +490,9 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
                 snaps.append(run.snapshot(tinfo[0], yn))
                 snaps_buf.append(snaps[-1])
                 next_snap += max(1, math.floor((tinfo[0] - next_snap) / float(snapshot_dt)) + 1) * float(snapshot_dt)
-            if status in (1, 2):
-                reason = bdf2.STATUS[status]
-                break
-            if int(iinfo[1]) % remap_every == 0 and m:
+            if status in (1, 2) or (int(iinfo[1]) % remap_every == 0 and m):
+                # the final state too: a run never returns a state whose tail exceeds space_tol
+                # (a steady state found on a grid that no longer resolves it goes on, rebuilt)
                 new, ynew = _adapt(run, yn, float(space_tol), N_max, tinfo[0], iinfo[1], remaps)
                 if ynew is not None:
                     run = new
@@ -505,6 +500,11 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
                     ym1, yJ = yn.copy(), yn.copy()
                     iinfo[0] = 1  # restart the BDF2 history (one BDF1 step) on the new grid
                     tinfo[3] = 0.0
+                    if status == 2:
+                        status = 0
+                if status in (1, 2):
+                    reason = bdf2.STATUS[status]
+                    break
             if since_ckpt >= checkpoint_every:
                 if ef is not None:
                     checkpoint()
