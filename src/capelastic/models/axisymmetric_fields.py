@@ -220,72 +220,65 @@ def transfer(cell_from: AxisymmetricCell, x_from, cell_to: AxisymmetricCell) -> 
     return cell_to.pack(out["b"], out["w"], cell_to.pressure_modes(out["p"]))
 
 
-def map_from_state(cell, x, *, cluster: bool = True):
-    r"""A new axial map that follows the *current* state ``x`` of ``cell`` (r-adaptivity in time).
+class SurfaceShape:
+    r"""The current free surface of a state as a shape ``z -> (h, h', h'')`` on one period (bead
+    plane at z = 0), the input of :meth:`~capelastic.models.axisymmetric_grid.AxialMap.from_shape`.
 
-    The monitor of :meth:`~capelastic.models.axisymmetric_grid.AxialMap.from_shape`, evaluated on
-    the current free surface instead of a slender profile: per unit s,
-    :math:`h^{-1/2}|\partial_s\mathbf x|\,[1 + \text{bump}(z)]` (current arclength weighted by the
-    local radius, the bump at the steepest point of the surface).  Its integral
-    :math:`\sigma(s)` is exact from the cosine series of the monitor; the new map sends the
-    equidistributed :math:`s'` to the material coordinate :math:`\mathcal Z(s_{old})` with
-    :math:`\sigma(s_{old}) = \sigma(\pi)\,s'/\pi`, as a Chebyshev series (to 1e-14).  Like every map
-    it is a coordinate choice: it decides the resolution, never the solution.
-    """
-    from numpy.polynomial import chebyshev as C
+    The state is low-pass filtered first (axial modes above ~N/2 damped by
+    :math:`e^{-36 (m/(N/2))^8}`): the top modes hold the state's truncation error, and a map built
+    on them would carry that error into the next state, and so on (measured at alpha = 50 without
+    the filter: r_min 10x worse per rebuild)."""
 
-    from ..numerics.polynomials import chebfun
-    from .axisymmetric_grid import AxialMap, periodic_bump
+    def __init__(self, cell, x):
+        g = cell.grid
+        f = cell.unpack(x)
+        m = np.arange(g.N + 1) / (0.5 * g.N)
+        sig = np.exp(-36.0 * m**8)
+        b = (g.cos_coefficients(f["b"][-1]) * sig)          # the surface row t = 1
+        w = (g.sin_coefficients(f["w"][-1]) * sig[1:])
+        self.cell, self.L = cell, cell.L
+        self._b, self._w = b, w
 
-    L = cell.L
-    g = MirrorGrid(4 * cell.grid.N)
-    fe = FieldEvaluator(cell, x, t=[1.0])
-    pr = fe.primitives(g.s[None, :])
-    h = np.sqrt(2 * pr["b"][0])
-    hs = pr["bs"][0] / h
-    zs = pr["zs"][0]
-    z = pr["z"][0]
-    mon = np.sqrt(hs * hs + zs * zs) / np.sqrt(h)
-    if cluster:
-        slope = np.abs(hs / zs)
-        j = int(np.argmax(slope))
-        if slope[j] > 1e-12:
-            mon = mon * (1 + periodic_bump(L, float(z[j]), float((h.max() - h.min()) / slope[j]))(z))
-    # a smooth map, not an exact equidistribution: the monitor carries the derivatives of the
-    # state's top modes (its truncation error times m), which an exact equidistribution would
-    # write into the new map and, through the next state, into the map after it (measured at
-    # alpha = 50: r_min 10x worse per rebuild).  The exponential filter keeps the monitor's modes
-    # below ~N/2 of the current grid (the map then resolves at N with room to spare).
-    a = g.cos_coefficients(mon)
-    mm = np.arange(len(a)) / (0.5 * cell.grid.N)
-    a = a * np.exp(-36.0 * mm**8)
-    if np.min(MirrorGrid.eval_cos(a, g.s)) <= 0:
-        raise ValueError("map_from_state: the smoothed monitor is not positive (a shape too sharp for N)")
-    m = np.arange(1, len(a))
+    def _z(self, s, d=0):
+        c = self.cell
+        if d == 0:
+            return c.Z_of_s(s) + MirrorGrid.eval_sin(self._w, s)
+        return MirrorGrid.eval_cos(c.dZ_cos, s, d - 1) + MirrorGrid.eval_sin(self._w, s, d)
 
-    def sigma(s, d=0):
-        return a[0] * s + MirrorGrid.eval_sin(a[1:] / m, s) if d == 0 else MirrorGrid.eval_cos(a, s)
-
-    total = sigma(np.pi)
-
-    def s_old(sp):
-        target = total * np.asarray(sp, dtype=float) / np.pi
-        s = np.asarray(sp, dtype=float).copy()
+    def s_of_z(self, z):
+        z = np.clip(np.asarray(z, dtype=float), 0.0, self.L / 2)
+        ss = np.linspace(0.0, np.pi, 4 * self.cell.grid.N + 1)
+        s = np.interp(z, self._z(ss), ss)
         for _ in range(60):
-            ds = (sigma(s) - target) / sigma(s, 1)
+            ds = (self._z(s) - z) / self._z(s, 1)
             s = np.clip(s - ds, 0.0, np.pi)
-            if np.max(np.abs(ds), initial=0.0) < 1e-15:
+            if np.max(np.abs(ds), initial=0.0) < 1e-14:
                 break
         return s
 
-    # compose with the old map's *series*, not with its discrete (nodal-metric) version: the discrete
-    # map differs from the series by the aliasing of its metric, and composing with it would pass
-    # that roughness on to every later map (measured: r_min 10x worse per rebuild at alpha = 50)
-    (cz,), _ = chebfun(lambda sp: np.atleast_2d(cell.map.Z(s_old(sp))), 0.0, np.pi, n0=129, nmax=4097)
-    big = np.nonzero(np.abs(cz) > 1e-17 * np.max(np.abs(cz)))[0]
-    cz = cz[: max(int(big[-1]) + 1, 2)].copy()
-    e0 = C.chebval(-1.0, cz)
-    e1 = C.chebval(1.0, cz) - L / 2
-    cz[0] -= (e0 + e1) / 2
-    cz[1] -= (e1 - e0) / 2
-    return AxialMap(L, cz)
+    def __call__(self, z):
+        z = np.asarray(z, dtype=float)
+        zm = np.mod(z, self.L)
+        zm = np.where(zm > self.L / 2, self.L - zm, zm)  # mirror planes at 0 and L/2
+        sign = np.where(np.mod(z, self.L) > self.L / 2, -1.0, 1.0)
+        s = self.s_of_z(zm)
+        b, bs, bss = (MirrorGrid.eval_cos(self._b, s, d) for d in (0, 1, 2))
+        zs, zss = self._z(s, 1), self._z(s, 2)
+        h = np.sqrt(2 * b)
+        hs = bs / h
+        hss = bss / h - bs * bs / h**3
+        hp = hs / zs
+        hpp = (hss * zs - hs * zss) / zs**3
+        return h, sign * hp, hpp
+
+
+def map_from_state(cell, x, *, cluster: bool = True):
+    r"""A new axial map that follows the *current* state ``x`` of ``cell`` (r-adaptivity in time):
+    :meth:`~capelastic.models.axisymmetric_grid.AxialMap.from_shape` -- the monitor of the
+    equilibria, :math:`h^{-1/2}\sqrt{1 + h'^2}\,[1 + \text{bump}]` equidistributed along
+    :math:`Z(z) = \int_0^z h^2` -- on the current free surface (:class:`SurfaceShape`, low-pass
+    filtered).  The map depends on the current shape only, never on the previous map.  Like every
+    map it is a coordinate choice: it decides the resolution, never the solution."""
+    from .axisymmetric_grid import AxialMap
+
+    return AxialMap.from_shape(SurfaceShape(cell, x), cluster=cluster)

@@ -198,19 +198,27 @@ def _next_N(N: int) -> int:
     return int(8 * math.ceil(1.25 * N / 8))
 
 
-def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list):
+def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = False):
     """Rebuild the map on the current state (and raise N) while the axial tail exceeds space_tol.
     Returns the (possibly new) run and state, or (run, None) if nothing changed.
 
     Only the axial tail drives it: the thread forms along z.  The radial tail (the last Legendre
     coefficients in t) is no error measure at these scales -- measured on the alpha = 50
-    equilibrium: 5e-5 at n = 8 where r_min, r_max are right to 8e-9 -- and n stays as given."""
+    equilibrium: 5e-5 at n = 8 where r_min, r_max are right to 8e-9 -- and n stays as given.
+    ``larger``: raise N in any case (a steady state that its rebuilt map does not hold below
+    space_tol: each rebuild would otherwise be followed by the same steady state again)."""
     tails = run.tails(y)
     if tails["axial"] <= space_tol:
         return run, None
     rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "tails_before": tails}
     amap = map_from_state(run.cell, run.dyn.x_of(y))
     N = run.N
+    if larger:
+        if N >= N_max:
+            raise ConvergenceError(
+                f"the steady state at t={t:.6g} is not resolved to space_tol={space_tol:.3g} (axial tail "
+                f"{tails['axial']:.3g}) with N = N_max = {N_max}", {"t": float(t), "tails": tails, "N": N})
+        N = min(_next_N(N), N_max)
     while True:
         new = Run(run.model, run.Oh, amap, run.n, N)
         ynew = run.transfer_to(new, y)
@@ -440,6 +448,7 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
         snaps.append(run.snapshot(0.0, yn))
         snaps_buf.append(snaps[-1])
     since_ckpt = 0
+    steady_rebuilds = int(extra.get("steady_rebuilds", 0)) if restart is not None else 0
     w = np.zeros(1)
     iw = np.zeros(1, dtype=np.int64)
     bar = None
@@ -456,7 +465,8 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
     def checkpoint():
         ef.append(pending, snaps_buf)
         _write_checkpoint(ef, _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo),
-                          {**settings, "next_snapshot": next_snap, "remaps": json.dumps(remaps)})
+                          {**settings, "next_snapshot": next_snap, "remaps": json.dumps(remaps),
+                           "steady_rebuilds": steady_rebuilds})
 
     try:
         while True:
@@ -493,7 +503,9 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
             if status in (1, 2) or (int(iinfo[1]) % remap_every == 0 and m):
                 # the final state too: a run never returns a state whose tail exceeds space_tol
                 # (a steady state found on a grid that no longer resolves it goes on, rebuilt)
-                new, ynew = _adapt(run, yn, float(space_tol), N_max, tinfo[0], iinfo[1], remaps)
+                new, ynew = _adapt(run, yn, float(space_tol), N_max, tinfo[0], iinfo[1], remaps,
+                                   larger=status == 2 and steady_rebuilds >= 2)
+                steady_rebuilds = steady_rebuilds + 1 if (status == 2 and ynew is not None) else 0
                 if ynew is not None:
                     run = new
                     yn = ynew
