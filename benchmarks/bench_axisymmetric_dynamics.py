@@ -13,7 +13,7 @@ Compared, in the same run:
 * capelastic: the map rebuilt on the current surface as the thread forms (``space_tol``), BDF2
   with ``rtol``; no knowledge of the final shape;
 * the baseline a user would write first: the same discretisation and stepper on a fixed uniform
-  map (``space_tol=1``: never rebuilt), at larger N.
+  map (``space_tol=1``: never rebuilt), at larger N, stopped after 120 s if not steady.
 * The issue's finite-element peer (DOLFINx, Taylor-Hood P2/P1 on a mesh graded by the *known* final
   profile: 18 s for 4e-7, 88 s for 3e-8, uniform mesh 4e-3 off) was measured on another machine;
   DOLFINx is not installed here, so its numbers are quoted, not measured.
@@ -33,6 +33,7 @@ import capelastic as ce
 
 ALPHA, OH = 50.0, 1.0
 GOAL_ERR, GOAL_TIME = 4e-7, 4.0
+BASELINE_WALL = 120.0  # the fixed-map baseline is stopped here if not steady
 
 
 def run_case(m, L, ref, **kw):
@@ -58,8 +59,8 @@ def main(quick=False):
              ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3))]
     if not quick:
         cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4)),
-                  ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3)),
-                  ("uniform map", dict(n=8, N=96, space_tol=1.0, rtol=1e-3))]
+                  ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL)),
+                  ("uniform map", dict(n=8, N=128, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL))]
     print(f"\n{'method':12s} {'settings':34s} {'time s':>8s} {'error':>9s} {'steps':>6s} {'LU':>5s} "
           f"{'final (n, N)':>12s} {'rebuilds':>8s} {'t_steady':>9s}")
     rows = []
@@ -71,9 +72,15 @@ def main(quick=False):
             continue
         s = r.stats
         rows.append((name, label, wall, err))
+        note = "" if r.status == "steady" else f"  ({r.status}: not steady)"
         print(f"{name:12s} {label:34s} {wall:8.1f} {err:9.2e} {s['accepted']:6d} {s['factorisations']:5d} "
-              f"{str(tuple(s['final_grid'])):>12s} {len(r.remaps):8d} {r.t[-1]:9.3g}")
+              f"{str(tuple(s['final_grid'])):>12s} {len(r.remaps):8d} {r.t[-1]:9.3g}{note}")
     best = [w for n_, _, w, e in rows if n_ == "capelastic" and e <= GOAL_ERR]
+    for target, peer in ((4e-7, 18.0), (3e-8, 88.0)):
+        ok = [w for n_, _, w, e in rows if n_ == "capelastic" and e <= target]
+        if ok:
+            print(f"error <= {target:g}: capelastic {min(ok):.1f} s, the quoted peer {peer:g} s "
+                  f"(ratio {peer / min(ok):.2g}; different machines)")
     if best:
         t = min(best)
         print(f"\ngoal: error <= {GOAL_ERR:g} in <= {GOAL_TIME:g} s (5x the quoted peer's 18 s): "

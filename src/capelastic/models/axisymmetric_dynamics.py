@@ -338,7 +338,15 @@ class AxisymmetricDynamics:
         """Current surface radius r(R = 1) at computational coordinates s (spectral interpolant)."""
         c = self.cell
         bs = self._fields(y[self.su])["b"][-1]  # the last b node is the surface t = 1
-        return np.sqrt(2 * c.grid.eval_cos(c.grid.cos_coefficients(bs), s))
+        b = c.grid.eval_cos(c.grid.cos_coefficients(bs), s)
+        if not np.all(b > 0):
+            from ..errors import ConvergenceError
+
+            raise ConvergenceError(
+                f"the surface radius interpolated between the nodes is not real (min b = {np.min(b):.3g}): the "
+                f"axial grid (N = {c.grid.N}) does not resolve the thread; raise N or lower space_tol",
+                {"N": c.grid.N, "b_min": float(np.min(b))})
+        return np.sqrt(2 * b)
 
     def diagnostics(self, y) -> np.ndarray:
         r"""(volume, free energy, kinetic energy, dissipation rate, max speed, r_min, r_max) over one

@@ -24,7 +24,6 @@ from __future__ import annotations
 import json
 import math
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -36,8 +35,9 @@ from ...models.axisymmetric_grid import AxialMap
 from ...numerics import bdf2
 from ...numerics.mechanics import ReducedNewton
 from ...results.axisymmetric_evolution import DIAG_NAMES, AxisymmetricEvolution
-from ...results.checkpoint import EvolutionFile, read_checkpoint
+from ...results.checkpoint import read_checkpoint
 from ...validation import check_integer, check_Oh, check_range
+from ..runs import next_snapshot_time, open_output, progress_bar
 
 __all__ = ["evolve", "BOUNDARIES", "Run"]
 
@@ -272,12 +272,6 @@ def _peek_checkpoint(path):
     return int(grid[0]), int(grid[1]), nmap
 
 
-def _want_progress(progress):
-    from ..slender.timestepping import _want_progress as want
-
-    return want(progress)
-
-
 def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01, mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
            checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-3,
@@ -419,25 +413,14 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
         iinfo[0] = 1
         next_snap = float(snapshot_dt) if snapshot_dt else np.inf
 
-    ef = None
-    if output is not None:
-        same = restart is not None and Path(restart).resolve() == Path(output).resolve()
-        if not same and Path(output).exists() and not overwrite:
-            raise FileExistsError(f"output={str(output)!r} exists: pass overwrite=True to replace it, or "
-                                  "restart=output to continue that run")
-        zo = np.linspace(0.0, L / 2, N_Z_OUT)
-        if same:
-            ef = EvolutionFile.reopen(output, _KIND, fields, _DIAG_SPEC, prior_diag.shape[0], len(prior_snaps))
-        else:
-            ef = EvolutionFile.create(
-                output, _KIND, material=model.material, params={**params, **settings},
-                grids={"z_out": (zo, "h0", "current axial positions of the surface samples (half cell)"),
-                       "R_out": (R_OUT, "h0", "material radii of the field samples"),
-                       "Z_out": (np.linspace(0.0, L / 2, N_ZM_OUT), "h0", "material axial coordinates of the "
-                                 "field samples")},
-                snapshot_fields=fields, diagnostics=_DIAG_SPEC)
-            if restart is not None:
-                ef.append([prior_diag], prior_snaps)
+    ef = open_output(output, restart=restart, overwrite=overwrite, kind=_KIND, material=model.material,
+                     params={**params, **settings},
+                     grids={"z_out": (np.linspace(0.0, L / 2, N_Z_OUT), "h0",
+                                      "current axial positions of the surface samples (half cell)"),
+                            "R_out": (R_OUT, "h0", "material radii of the field samples"),
+                            "Z_out": (np.linspace(0.0, L / 2, N_ZM_OUT), "h0",
+                                      "material axial coordinates of the field samples")},
+                     fields=fields, diagnostics=_DIAG_SPEC, prior_diag=prior_diag, prior_snaps=prior_snaps)
     rows: list = []
     pending: list = []
     snaps: list = []
@@ -451,12 +434,7 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
     steady_rebuilds = int(extra.get("steady_rebuilds", 0)) if restart is not None else 0
     w = np.zeros(1)
     iw = np.zeros(1, dtype=np.int64)
-    bar = None
-    if _want_progress(progress):
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=None if not math.isfinite(t_end) else t_end, unit="t", leave=False,
-                   desc=f"evolve (full) alpha={model.alpha:g} Oh={Oh:g}")
+    bar = progress_bar(progress, t_end, f"evolve (full) alpha={model.alpha:g} Oh={Oh:g}")
     reason = None
     dt_fixed = float(dt or 0.0)
     buf = np.zeros((max(remap_every, 1), len(DIAG_NAMES)))
@@ -499,7 +477,7 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
             if status == 3:
                 snaps.append(run.snapshot(tinfo[0], yn))
                 snaps_buf.append(snaps[-1])
-                next_snap += max(1, math.floor((tinfo[0] - next_snap) / float(snapshot_dt)) + 1) * float(snapshot_dt)
+                next_snap = next_snapshot_time(next_snap, tinfo[0], snapshot_dt)
             if status in (1, 2) or (int(iinfo[1]) % remap_every == 0 and m):
                 # the final state too: a run never returns a state whose tail exceeds space_tol
                 # (a steady state found on a grid that no longer resolves it goes on, rebuilt)

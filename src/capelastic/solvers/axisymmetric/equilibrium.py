@@ -34,7 +34,7 @@ import numpy as np
 
 from ...errors import ConvergenceError, NoSolutionError
 from ...models.axisymmetric_cell import AxisymmetricCell
-from ...models.axisymmetric_fields import FieldEvaluator, diagnostics, resolution_tails, transfer  # noqa: F401
+from ...models.axisymmetric_fields import diagnostics, resolution_tails, transfer  # noqa: F401  (transfer: re-export)
 from ...models.axisymmetric_grid import AxialMap, UniformShape
 from ...models.base import finite
 from ...numerics.fourier import MirrorGrid

@@ -24,18 +24,16 @@ exactly at the discrete viscous dissipation rate.
 from __future__ import annotations
 
 import math
-import os
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
 from ...errors import CheckpointError, ConvergenceError
 from ...models.slender_dynamics import BOUNDARIES, DIAGNOSTICS, SlenderDynamics
 from ...numerics import bdf2
-from ...results.checkpoint import EvolutionFile, read_checkpoint
+from ...results.checkpoint import read_checkpoint
 from ...validation import check_Oh
+from ..runs import next_snapshot_time, open_output, progress_bar
 
 __all__ = ["evolve", "read_evolution", "BOUNDARIES"]
 
@@ -144,14 +142,6 @@ def _checkpoint_arrays(yn, ym1, yJ, tinfo, iinfo):
 
 
 # --------------------------------------------------------------------------- driver
-def _want_progress(progress):
-    if progress is not None:
-        return bool(progress)
-    if os.environ.get("CI"):
-        return False
-    return sys.stderr.isatty()
-
-
 def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mode=None, seed=None, initial=None,
            restart=None, t_end=np.inf, steady_tol=1e-8, wall_time=None, max_steps=None, output=None,
            overwrite=False, checkpoint_every=500, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-3,
@@ -270,22 +260,11 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
         iinfo[0] = 1
         next_snap = float(snapshot_dt) if snapshot_dt else np.inf
 
-    ef = None
-    if output is not None:
-        same = restart is not None and Path(restart).resolve() == Path(output).resolve()
-        if not same and Path(output).exists() and not overwrite:
-            raise FileExistsError(f"output={str(output)!r} exists: pass overwrite=True to replace it, or "
-                                  "restart=output to continue that run")
-        if same:
-            ef = EvolutionFile.reopen(output, _KIND, fields, _DIAG_SPEC, prior_diag.shape[0], len(prior_snaps))
-        else:
-            ef = EvolutionFile.create(
-                output, _KIND, material=model.material, params={**_model_params(model, Oh, disc), **settings},
-                grids={"z_cells": (disc.zc, "h0", "cell centres (h^2 lives here)"),
-                       "z_faces": (disc.zf, "h0", "faces (v lives here)")},
-                snapshot_fields=fields, diagnostics=_DIAG_SPEC)
-            if restart is not None:
-                ef.append([prior_diag], prior_snaps)  # carry the history of the interrupted run
+    ef = open_output(output, restart=restart, overwrite=overwrite, kind=_KIND, material=model.material,
+                     params={**_model_params(model, Oh, disc), **settings},
+                     grids={"z_cells": (disc.zc, "h0", "cell centres (h^2 lives here)"),
+                            "z_faces": (disc.zf, "h0", "faces (v lives here)")},
+                     fields=fields, diagnostics=_DIAG_SPEC, prior_diag=prior_diag, prior_snaps=prior_snaps)
     chunk = 256
     buf = np.zeros((chunk, len(_DIAG_NAMES)))
     rows = []  # diagnostics of this call
@@ -303,12 +282,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     w, iw = disc.workspace(Oh)
     cb = disc.callbacks()
     emask = (disc.mass != 0.0).astype(np.int64)  # every differential component is in the error test
-    bar = None
-    if _want_progress(progress):
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=None if not math.isfinite(t_end) else t_end, unit="t", leave=False,
-                   desc=f"evolve alpha={model.alpha:g} Oh={Oh:g}")
+    bar = progress_bar(progress, t_end, f"evolve alpha={model.alpha:g} Oh={Oh:g}")
     reason = None
 
     def checkpoint():
@@ -343,8 +317,7 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
             if status == 3:
                 snaps.append(_snap(disc, tinfo[0], yn))
                 snaps_buf.append(snaps[-1])
-                # the next snapshot time after t (closed form: no loop over tiny snapshot_dt)
-                next_snap += max(1, math.floor((tinfo[0] - next_snap) / float(snapshot_dt)) + 1) * float(snapshot_dt)
+                next_snap = next_snapshot_time(next_snap, tinfo[0], snapshot_dt)
             if status in (1, 2):
                 reason = bdf2.STATUS[status]
                 break
