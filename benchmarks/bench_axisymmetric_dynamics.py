@@ -55,7 +55,8 @@ def main(quick=False):
           f"r_max = {ref.r_max:.10f} (estimate {ref.error_estimate:.1e})")
     # warm the kernels (constitutive module load) outside the timings
     m.evolve(Oh=OH, length=L, n=6, N=16, amplitude=0.01, mode=1, t_end=0.1)
-    cases = [("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3)),
+    cases = [("capelastic", dict(n=8, N=32, space_tol=1e-4, rtol=1e-3)),
+             ("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3)),
              ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3))]
     if not quick:
         cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4)),

@@ -198,7 +198,11 @@ def _next_N(N: int) -> int:
     return int(8 * math.ceil(1.25 * N / 8))
 
 
-def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = False):
+def _prev_N(N: int, N_min: int) -> int:
+    return max(N_min, int(8 * math.floor(N / 1.25 / 8)))
+
+
+def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = False, N_min: int = 16):
     """Rebuild the map on the current state (and raise N) while the axial tail exceeds space_tol.
     Returns the (possibly new) run and state, or (run, None) if nothing changed.
 
@@ -206,7 +210,9 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
     coefficients in t) is no error measure at these scales -- measured on the alpha = 50
     equilibrium: 5e-5 at n = 8 where r_min, r_max are right to 8e-9 -- and n stays as given.
     ``larger``: raise N in any case (a steady state that its rebuilt map does not hold below
-    space_tol: each rebuild would otherwise be followed by the same steady state again)."""
+    space_tol: each rebuild would otherwise be followed by the same steady state again).
+    Otherwise one notch fewer nodes (down to ``N_min``) is tried first and kept if its tail is
+    below REMAP_MARGIN space_tol: N needed in the transient is not kept for the rest of the run."""
     tails = run.tails(y)
     if tails["axial"] <= space_tol:
         return run, None
@@ -219,6 +225,14 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
                 f"the steady state at t={t:.6g} is not resolved to space_tol={space_tol:.3g} (axial tail "
                 f"{tails['axial']:.3g}) with N = N_max = {N_max}", {"t": float(t), "tails": tails, "N": N})
         N = min(_next_N(N), N_max)
+    if not larger and _prev_N(N, N_min) < N:
+        low = Run(run.model, run.Oh, amap, run.n, _prev_N(N, N_min))
+        ylow = run.transfer_to(low, y)
+        tl = low.tails(ylow)
+        if tl["axial"] <= REMAP_MARGIN * space_tol:
+            rec.update({"to": [low.n, low.N], "tails_after": tl})
+            remaps.append(rec)
+            return low, ylow
     while True:
         new = Run(run.model, run.Oh, amap, run.n, N)
         ynew = run.transfer_to(new, y)
@@ -482,7 +496,7 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
                 # the final state too: a run never returns a state whose tail exceeds space_tol
                 # (a steady state found on a grid that no longer resolves it goes on, rebuilt)
                 new, ynew = _adapt(run, yn, float(space_tol), N_max, tinfo[0], iinfo[1], remaps,
-                                   larger=status == 2 and steady_rebuilds >= 2)
+                                   larger=status == 2 and steady_rebuilds >= 2, N_min=N)
                 steady_rebuilds = steady_rebuilds + 1 if (status == 2 and ynew is not None) else 0
                 if ynew is not None:
                     run = new
