@@ -148,6 +148,18 @@ def test_periodic_cell_relaxes_to_the_periodic_equilibrium(nh10):
     assert np.abs(run.volume - L).max() < 1e-10 * L
 
 
+def test_time_order_is_two(nh10):
+    """Fixed steps dt, dt/2, dt/4 on a nonlinear transient (fixed grid, no rebuild): the final
+    radii converge at BDF2's order."""
+    kw = dict(Oh=1.0, length=14.0, n=6, N=16, amplitude=0.2, mode=1, t_end=4.0, space_tol=1.0, steady_tol=0.0)
+    r = [nh10.evolve(dt=dt, **kw) for dt in (0.2, 0.1, 0.05, 0.025)]
+    assert all(x.status == "t_end" and x.t[-1] == pytest.approx(4.0, abs=1e-12) for x in r)
+    rm = np.array([x.final_r_max for x in r])
+    d = np.abs(np.diff(rm))
+    orders = np.log2(d[:-1] / d[1:])
+    assert np.all((orders > 1.8) & (orders < 2.3)), orders
+
+
 def test_gent_runs_and_keeps_the_invariants():
     m = ce.AxisymmetricModel(ce.Gent(Jm=10.0), 20.0)
     run = m.evolve(Oh=1.0, length=16.0, n=6, N=16, amplitude=0.05, mode=1, t_end=30.0)
