@@ -13,14 +13,18 @@ Reproduces Fig. 3 of Pandey et al. for a neo-Hookean thread at Oh = 1, computed 
   squares are 3-D runs; these are the slender model's own);
 * with ``--full``: black open squares, the full axisymmetric selected states (no slender
   approximation: ``AxisymmetricModel.selected_state(Oh)``, the period the full model's own fastest
-  wavelength) at alpha = 10, 20, 50, 100, their r_min and r_max (about 12 s more).
+  wavelength) at alpha = 10, 20, 50, 100, their r_min and r_max (about 12 s more);
+* with ``--full-dynamics``: filled black squares, final states of the *full axisymmetric dynamics*
+  (``AxisymmetricModel.evolve``: one fastest wavelength, a periodic cell from a 1 % mode-1
+  perturbation, Oh = 1) at alpha = 10 and 50 -- the paper's green squares come from such 3-D runs,
+  but on L = 100 from random perturbations, which the full model does not run (about 25 s more).
 
 Run time: about 8 s with the kernel cache warm (40 points per curve plus three time-stepped
 runs), about 40 s on a cold cache (the profile, selection and time-stepping modules compile).
 ``--quick``: 8 points per curve, no time-stepped runs, under 2 s warm.
 
-Usage:  python examples/fig3_phase_map.py [out.png] [--quick] [--full]
-Import: ``main(out=None, quick=False, full=False) -> dict``.
+Usage:  python examples/fig3_phase_map.py [out.png] [--quick] [--full] [--full-dynamics]
+Import: ``main(out=None, quick=False, full=False, full_dynamics=False) -> dict``.
 """
 
 from __future__ import annotations
@@ -39,13 +43,14 @@ N_ALPHA, QUICK_N_ALPHA = 40, 8
 DYNAMICS_ALPHA = (10.0, 50.0, 200.0)
 FULL_ALPHA = (10.0, 20.0, 50.0, 100.0)
 FULL_TOL = 1e-8
+FULL_DYNAMICS_ALPHA = (10.0, 50.0)
 DEFAULT_OUT = "fig3_phase_map.png"
 
 # --------------------------------------------------------------------------- Material
 material = ce.NeoHookean()
 
 
-def main(out=None, quick=False, full=False) -> dict:
+def main(out=None, quick=False, full=False, full_dynamics=False) -> dict:
     """Compute and plot the phase map; return its headline numbers.
 
     Returns
@@ -78,6 +83,18 @@ def main(out=None, quick=False, full=False) -> dict:
             full_states.append(f)
             print(f"full axisymmetric alpha = {a:g}: r_min {f.r_min:.6f}, r_max {f.r_max:.6f} "
                   f"(wavelength {f.wavelength:.4f}, error estimate {f.error_estimate:.0e}, {f.time:.1f} s)")
+    full_runs = []
+    if full_dynamics:
+        # ------------------------------------------------------------------- Full dynamics
+        import math
+
+        for a in FULL_DYNAMICS_ALPHA:
+            m = ce.AxisymmetricModel(material, alpha=a)
+            run = m.evolve(Oh=OH, length=2 * math.pi / m.fastest_mode(OH).q, n=8, N=32, amplitude=0.01, mode=1,
+                           space_tol=1e-5, rtol=1e-3)
+            full_runs.append((a, run))
+            print(f"full dynamics alpha = {a:g}: {run.status} at t = {run.t[-1]:.4g}, r_min {run.final_r_min:.6f}, "
+                  f"r_max {run.final_r_max:.6f} ({run.stats['wall_s']:.1f} s)")
 
     # ----------------------------------------------------------------------- Plot
     import matplotlib
@@ -90,7 +107,12 @@ def main(out=None, quick=False, full=False) -> dict:
         fa = [f.alpha for f in full_states]
         ax.plot(fa + fa, [f.r_min for f in full_states] + [f.r_max for f in full_states], "ks", mfc="none", ms=7,
                 label="full axisymmetric, selected")
-    ax.set_title(f"Phase map, neo-Hookean, Oh = {OH:g} (slender model" + ("; squares: full axisymmetric)" if full else ")"))
+    if full_runs:
+        fa = [a for a, _ in full_runs]
+        ax.plot(fa + fa, [r.final_r_min for _, r in full_runs] + [r.final_r_max for _, r in full_runs], "ks", ms=5,
+                label="full axisymmetric, time-stepped")
+    ax.set_title(f"Phase map, neo-Hookean, Oh = {OH:g} (slender model"
+                 + ("; squares: full axisymmetric)" if (full or full_runs) else ")"))
     fig.set_size_inches(8.6, 4.8)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))  # keep the curves clear
     fig.tight_layout()
@@ -103,9 +125,11 @@ def main(out=None, quick=False, full=False) -> dict:
             "bead_asymptote": pm.bead_asymptote, "Oh": pm.Oh, **{k: np.asarray(getattr(pm, k)) for k in names},
             "phase_map": pm, **({"full_alpha": np.array([f.alpha for f in full_states]),
                                  "full_r_min": np.array([f.r_min for f in full_states]),
-                                 "full_r_max": np.array([f.r_max for f in full_states])} if full else {})}
+                                 "full_r_max": np.array([f.r_max for f in full_states])} if full else {}),
+            **({"full_dynamics": {a: r for a, r in full_runs}} if full_runs else {})}
 
 
 if __name__ == "__main__":
     _args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(_args[0] if _args else None, quick="--quick" in sys.argv, full="--full" in sys.argv)
+    main(_args[0] if _args else None, quick="--quick" in sys.argv, full="--full" in sys.argv,
+         full_dynamics="--full-dynamics" in sys.argv)
