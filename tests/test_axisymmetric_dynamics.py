@@ -278,3 +278,25 @@ def test_cli_evolve_axisymmetric(tmp_path, capsys):
     assert main(["evolve", "--model", "axisymmetric", "--alpha", "10", "--Oh", "1", "--boundary", "paper", "-o",
                  str(tmp_path / "p.h5"), "--json"]) == 2
     assert "periodic" in json.loads(capsys.readouterr().out)["message"]
+
+
+def test_damaged_evolution_files_are_refused(nh10, tmp_path):
+    import h5py
+
+    kw = dict(Oh=1.0, length=14.0, n=6, N=16, amplitude=0.05, mode=1, t_end=1.0)
+    path = tmp_path / "run.h5"
+    nh10.evolve(output=path, **kw)
+    assert ce.read_result(path).t[-1] == pytest.approx(1.0)
+    edits = {
+        "times": lambda f: f["diagnostics"]["t"].__setitem__(1, -5.0),
+        "missing": lambda f: f["snapshots"].__delitem__("h"),
+        "shape": lambda f: f["diagnostics"]["r_min"].resize((1,)),
+        "radius": lambda f: f["snapshots"]["h"].__setitem__((0, 3), -1.0),
+    }
+    for name, edit in edits.items():
+        p = tmp_path / f"{name}.h5"
+        p.write_bytes(path.read_bytes())
+        with h5py.File(p, "a") as f:
+            edit(f)
+        with pytest.raises(ce.CheckpointError):
+            ce.read_result(p)

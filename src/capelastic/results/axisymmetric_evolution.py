@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 
 import attrs
 import numpy as np
@@ -123,37 +122,22 @@ class AxisymmetricEvolution(Result):
     @classmethod
     def _read(cls, f, path) -> "AxisymmetricEvolution":
         from ..errors import CheckpointError
-        from ._hdf5 import read_material
+        from .checkpoint import read_run_records
 
+        rec = read_run_records(f, path, params=("alpha", "Oh", "length", "n", "N", "boundary"), diagnostics=DIAG_NAMES,
+                               snapshots=("h", "r", "z", "p"), grids=("z_out", "R_out", "Z_out"),
+                               attrs=("remaps",))
+        d, snaps, gr, params = rec["diag"], rec["snaps"], rec["grids"], rec["params"]
         try:
-            mat = read_material(f)
-            params = {k: (f.attrs[k].item() if hasattr(f.attrs[k], "item") else f.attrs[k])
-                      for k in ("alpha", "Oh", "length", "n", "N", "boundary")}
-            params["boundary"] = params["boundary"].decode() if isinstance(params["boundary"], bytes) \
-                else str(params["boundary"])
-            params["material"] = mat.to_dict()
-            d = {k: np.array(f["diagnostics"][k]) for k in DIAG_NAMES}
-            g = f["snapshots"]
-            snaps = {k: np.array(g[k]) for k in ("t", "h", "r", "z", "p")}
-            status = f.attrs.get("status")
-            stats = json.loads(f.attrs["stats"]) if "stats" in f.attrs else {}
-            remaps = json.loads(f.attrs["remaps"]) if "remaps" in f.attrs else []
             est = float(f.attrs.get("error_estimate", np.nan))
             tol = float(f.attrs["space_tol"])
-            z_out, R_out, Z_out = np.array(f["z_out"]), np.array(f["R_out"]), np.array(f["Z_out"])
-        except KeyError as exc:
-            raise CheckpointError(f"{path}: corrupt evolution file (missing {exc})") from None
-        except OSError as exc:
-            raise CheckpointError(f"{path}: unreadable evolution data ({exc})") from None
-        n = len(d["t"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise CheckpointError(f"{path}: corrupt evolution file ({exc})") from None
         ns = len(snaps["t"])
-        if ns == 0 or n == 0:
-            raise CheckpointError(f"{path}: evolution file holds no snapshot")
-        if any(len(v) != n for v in d.values()) or snaps["h"].shape != (ns, len(z_out)) \
-                or any(snaps[k].shape != (ns, len(R_out), len(Z_out)) for k in ("r", "z", "p")):
+        z_out, R_out, Z_out = gr["z_out"], gr["R_out"], gr["Z_out"]
+        if snaps["h"].shape != (ns, len(z_out)) or any(snaps[k].shape != (ns, len(R_out), len(Z_out))
+                                                       for k in ("r", "z", "p")):
             raise CheckpointError(f"{path}: evolution arrays have inconsistent shapes")
-        if np.any(np.diff(d["t"]) < 0) or np.any(np.diff(snaps["t"]) < 0):
-            raise CheckpointError(f"{path}: recorded times are not increasing")
         if not (np.all(np.isfinite(snaps["h"])) and np.all(snaps["h"] > 0)):
             raise CheckpointError(f"{path}: recorded surface radii are not positive and finite")
         if not np.isfinite(est):
@@ -162,6 +146,6 @@ class AxisymmetricEvolution(Result):
                    kinetic=d["kinetic"], dissipation=d["dissipation"], volume=d["volume"], vmax=d["vmax"],
                    r_min=d["r_min"], r_max=d["r_max"], dt=d["dt"], snapshot_t=snaps["t"], snapshot_h=snaps["h"],
                    snapshot_r=snaps["r"], snapshot_z=snaps["z"], snapshot_p=snaps["p"], error_estimate=est,
-                   tolerance=tol, remaps=remaps, status=None if status is None else str(status), params=params,
-                   stats=stats, path=str(path), material=mat,
+                   tolerance=tol, remaps=rec["attrs"]["remaps"] or [], status=rec["status"], params=params,
+                   stats=rec["stats"], path=str(path), material=rec["material"],
                    parameters={k: v for k, v in params.items() if k != "material"})

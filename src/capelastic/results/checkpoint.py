@@ -214,3 +214,40 @@ def read_checkpoint(path, kind, *, want: dict, material, shapes: dict, snapshot_
     ns = int(np.searchsorted(st, t_ck, side="right"))
     return {"arrays": arrays, "extra": extra, "diag": {k: v[:nd] for k, v in diag.items()},
             "snaps": [(float(st[i]), {k: fields[k][i] for k in snapshot_fields}) for i in range(ns)]}
+
+
+def read_run_records(f, path, *, params, diagnostics, snapshots, grids, attrs=()) -> dict:
+    """The records every evolution file holds, read and checked the same way for every model.
+
+    Returns ``material``, ``params`` (the names in ``params``, strings decoded, plus the material's
+    dict), ``diag`` and ``snaps`` (name -> array), ``grids`` (name -> array), ``status``,
+    ``stats`` and the JSON ``attrs`` asked for.  A missing record or unreadable data is a
+    CheckpointError; so are diagnostics of unequal lengths, no snapshot, and times that do not
+    increase (shapes specific to a model are the caller's check)."""
+    import json
+
+    try:
+        mat = read_material(f)
+        par = {k: (f.attrs[k].item() if hasattr(f.attrs[k], "item") else f.attrs[k]) for k in params}
+        par = {k: (v.decode() if isinstance(v, bytes) else (str(v) if isinstance(v, np.str_) else v))
+               for k, v in par.items()}
+        par["material"] = mat.to_dict()
+        diag = {k: np.array(f["diagnostics"][k]) for k in diagnostics}
+        snaps = {k: np.array(f["snapshots"][k]) for k in ("t", *snapshots)}
+        grid = {k: np.array(f[k]) for k in grids}
+        status = f.attrs.get("status")
+        stats = json.loads(f.attrs["stats"]) if "stats" in f.attrs else {}
+        extra = {k: json.loads(f.attrs[k]) if k in f.attrs else None for k in attrs}
+    except KeyError as exc:
+        raise CheckpointError(f"{path}: corrupt evolution file (missing {exc})") from None
+    except OSError as exc:
+        raise CheckpointError(f"{path}: unreadable evolution data ({exc})") from None
+    n = len(diag[diagnostics[0]])
+    if len(snaps["t"]) == 0:
+        raise CheckpointError(f"{path}: evolution file holds no snapshot")
+    if any(len(v) != n for v in diag.values()) or any(len(v) != len(snaps["t"]) for v in snaps.values()):
+        raise CheckpointError(f"{path}: evolution arrays have inconsistent shapes")
+    if np.any(np.diff(diag[diagnostics[0]]) < 0) or np.any(np.diff(snaps["t"]) < 0):
+        raise CheckpointError(f"{path}: recorded times are not increasing")
+    return {"material": mat, "params": par, "diag": diag, "snaps": snaps, "grids": grid,
+            "status": None if status is None else str(status), "stats": stats, "attrs": extra}

@@ -140,35 +140,17 @@ class EvolutionResult(Result):
     def _read(cls, f, path) -> "EvolutionResult":
         """Read a file written by :func:`evolve` or :meth:`to_hdf5` (``from_hdf5`` opens it)."""
         from ..errors import CheckpointError
-        from ._hdf5 import read_material
+        from .checkpoint import read_run_records
 
-        try:
-            mat = read_material(f)
-            params = {k: (f.attrs[k].item() if hasattr(f.attrs[k], "item") else f.attrs[k])
-                      for k in ("alpha", "prestretch", "Oh", "length", "n", "boundary")}
-            params["boundary"] = params["boundary"].decode() if isinstance(params["boundary"], bytes) \
-                else str(params["boundary"])
-            params["material"] = mat.to_dict()
-            d = {k: np.array(f["diagnostics"][k]) for k in _DIAG}
-            g = f["snapshots"]
-            st, sh, sv = np.array(g["t"]), np.array(g["h"]), np.array(g["v"])
-            status = f.attrs.get("status")
-            stats = json.loads(f.attrs["stats"]) if "stats" in f.attrs else {}
-            zc, zf = np.array(f["z_cells"]), np.array(f["z_faces"])
-        except KeyError as exc:
-            raise CheckpointError(f"{path}: corrupt evolution file (missing {exc})") from None
-        except OSError as exc:
-            raise CheckpointError(f"{path}: unreadable evolution data ({exc})") from None
-        if sh.shape[0] == 0:
-            raise CheckpointError(f"{path}: evolution file holds no snapshot")
-        n = len(d["t"])
-        if any(len(v) != n for v in d.values()) or sh.shape[1:] != zc.shape or sv.shape[1:] != zf.shape \
-                or len(st) != sh.shape[0]:
+        rec = read_run_records(f, path, params=("alpha", "prestretch", "Oh", "length", "n", "boundary"),
+                               diagnostics=_DIAG, snapshots=("h", "v"), grids=("z_cells", "z_faces"))
+        d, snaps, params = rec["diag"], rec["snaps"], rec["params"]
+        zc, zf = rec["grids"]["z_cells"], rec["grids"]["z_faces"]
+        sh, sv = snaps["h"], snaps["v"]
+        if sh.shape[1:] != zc.shape or sv.shape[1:] != zf.shape:
             raise CheckpointError(f"{path}: evolution arrays have inconsistent shapes")
-        if np.any(np.diff(d["t"]) < 0) or np.any(np.diff(st) < 0):
-            raise CheckpointError(f"{path}: recorded times are not increasing")
         return cls(z=zc, h=sh[-1], z_faces=zf, v=sv[-1], t=d["t"], free_energy=d["free_energy"],
                    kinetic=d["kinetic"], dissipation=d["dissipation"], volume=d["volume"], vmax=d["vmax"],
-                   dt=d["dt"], snapshot_t=st, snapshot_h=sh, snapshot_v=sv,
-                   status=None if status is None else str(status), params=params, stats=stats, path=str(path),
-                   material=mat, parameters={k: v for k, v in params.items() if k != "material"})
+                   dt=d["dt"], snapshot_t=snaps["t"], snapshot_h=sh, snapshot_v=sv, status=rec["status"],
+                   params=params, stats=rec["stats"], path=str(path), material=rec["material"],
+                   parameters={k: v for k, v in params.items() if k != "material"})
