@@ -91,6 +91,17 @@ def test_perturbed_state_is_exactly_incompressible(small):
     con = dyn.momentum(y)[1]
     assert np.abs(con).max() < 1e-14
     assert dyn.diagnostics(y)[0] == pytest.approx(20.0, rel=1e-14)  # volume per period = L
+    class Bump:  # a non-uniform (but valid) map: the exact construction does not hold there
+        L = 20.0
+
+        def __call__(self, z):
+            z = np.asarray(z, dtype=float)
+            k = 2 * np.pi / self.L
+            return 1 + 0.2 * np.cos(k * z), -0.2 * k * np.sin(k * z), -0.2 * k * k * np.cos(k * z)
+
+    other = AxisymmetricDynamics(AxisymmetricCell(dyn.cell.model, AxialMap.from_shape(Bump()), 6, 20), 0.7)
+    with pytest.raises(ValueError, match="uniform map"):
+        other.perturbed_state(0.2, [1.0])
 
 
 # --------------------------------------------------------------------------- linear regime

@@ -148,27 +148,26 @@ class AxisymmetricDynamics:
         gw = al * self.cwz * awe
         return np.concatenate([(self.Vb.T @ gb).ravel(), (self.Vz.T @ gw).ravel()])
 
-    def _blocks(self, db, dw=None) -> np.ndarray:
-        """Dense (nu, nu) matrix of pointwise weights db (b points) and dw (w points)."""
+    def _blocks(self, db, dw=None, invert: bool = False) -> np.ndarray:
+        """Dense (nu, nu) matrix of pointwise weights db (b points) and dw (w points): block
+        diagonal in s, each radial block inverted if ``invert``."""
         M = np.zeros((self.nu, self.nu))
+        inv = np.linalg.inv if invert else (lambda A: A)
         for k, idx in enumerate(self._ib):
-            M[np.ix_(idx, idx)] = (self.Vb.T * db[:, k]) @ self.Vb
+            M[np.ix_(idx, idx)] = inv((self.Vb.T * db[:, k]) @ self.Vb)
         if dw is not None:
             for k, idx in enumerate(self._iw):
-                M[np.ix_(idx, idx)] = (self.Vz.T * dw[:, k]) @ self.Vz
+                M[np.ix_(idx, idx)] = inv((self.Vz.T * dw[:, k]) @ self.Vz)
         return M
+
+    def _mass_weights(self, be):
+        """Pointwise weights of the kinetic mass: b points (alpha c t / 2b) and w points (alpha c)."""
+        return (self.alpha * self.cw * self.te / (2 * be),
+                np.broadcast_to(self.alpha * self.cwz, self.cwz.shape))
 
     def mass_inverse(self, u) -> np.ndarray:
         """Inverse of the kinetic mass matrix (block diagonal in s: inverted block by block)."""
-        be = self.Vb @ self._fields(u)["b"]
-        db = self.alpha * self.cw * self.te / (2 * be)
-        dw = np.broadcast_to(self.alpha * self.cwz, self.cwz.shape)
-        Mi = np.zeros((self.nu, self.nu))
-        for k, idx in enumerate(self._ib):
-            Mi[np.ix_(idx, idx)] = np.linalg.inv((self.Vb.T * db[:, k]) @ self.Vb)
-        for k, idx in enumerate(self._iw):
-            Mi[np.ix_(idx, idx)] = np.linalg.inv((self.Vz.T * dw[:, k]) @ self.Vz)
-        return Mi
+        return self._blocks(*self._mass_weights(self.Vb @ self._fields(u)["b"]), invert=True)
 
     def inertia_jacobians(self, u, v, a):
         """(d/du, d/dv, d/da) of :meth:`inertia` (dense, block-diagonal in s)."""
@@ -176,8 +175,7 @@ class AxisymmetricDynamics:
         al, t, cw = self.alpha, self.te, self.cw
         Ku = self._blocks(al * cw * t * (-abe / (2 * be**2) + vbe**2 / (2 * be**3)))
         Kv = self._blocks(al * cw * t * (-vbe / (2 * be**2)))
-        M = self._blocks(al * cw * t / (2 * be), np.broadcast_to(al * self.cwz, self.cwz.shape))
-        return Ku, Kv, M
+        return Ku, Kv, self._blocks(*self._mass_weights(be))
 
     # ------------------------------------------------------------------ viscous terms
     def _visc_local(self, prims, pv, complex_step: bool = False):
@@ -318,16 +316,16 @@ class AxisymmetricDynamics:
         A = cl._assemble(loc)
         be, vbe, abe, _, _ = self._kinetic_points(u, v, a)
         al, t, cw = self.alpha, self.te, self.cw
-        mb = al * cw * t / (2 * be)
+        mb, mw = self._mass_weights(be)
         ivb = al * cw * t * (-vbe / (2 * be**2))
         db = al * cw * t * (-abe / (2 * be**2) + vbe**2 / (2 * be**3)) + c * ivb + c * c * mb
         nu = self.nu
-        A[:nu, :nu] += self._blocks(db, np.broadcast_to(c * c * al * self.cwz, self.cwz.shape))
+        A[:nu, :nu] += self._blocks(db, c * c * mw)
 
         def apply(ru, rv):
             fr, fz = self._fields(ru), self._fields(c * ru + rv)
             gb = self.Vb.T @ (ivb * (self.Vb @ fr["b"]) + mb * (self.Vb @ fz["b"]))
-            gw = self.Vz.T @ (al * self.cwz * (self.Vz @ fz["w"]))
+            gw = self.Vz.T @ (mw * (self.Vz @ fz["w"]))
             out = np.concatenate([gb.ravel(), gw.ravel()])
             return out + self.viscous(u, ru) if self.Oh > 0.0 else out
 
@@ -383,6 +381,9 @@ class AxisymmetricDynamics:
         :math:`2\pi m Z/L = m s` and the discrete J is 1 at every node exactly."""
         c = self.cell
         L = c.L
+        if np.ptp(c.dZk) > 1e-12 * np.max(c.dZk):
+            raise ValueError("perturbed_state needs a cell on the uniform map (AxialMap.uniform): on another map "
+                             "the state would not be exactly incompressible")
         m = np.arange(1, len(coefficients) + 1)
         cm = np.asarray(coefficients, dtype=float)
         s = c.grid.s
