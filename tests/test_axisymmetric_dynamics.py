@@ -196,6 +196,9 @@ def test_restart_reproduces_the_uninterrupted_run(nh10, tmp_path):
     for k in ("t", "r_min", "r_max", "free_energy", "kinetic", "volume"):
         assert np.array_equal(getattr(res, k), getattr(full, k)), k
     assert np.array_equal(res.h, full.h)
+    from capelastic.results._hdf5 import seal_state
+
+    assert seal_state(tmp_path / "part.h5") == "sealed"  # the resumed run's file, sealed at its close
     back = ce.read_result(tmp_path / "part.h5")
     assert isinstance(back, ce.AxisymmetricEvolution)
     assert np.array_equal(back.t, full.t) and np.array_equal(back.snapshot_h[-1], full.snapshot_h[-1])

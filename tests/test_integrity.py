@@ -72,12 +72,14 @@ def test_crafted_profile_file_is_refused(tmp_path):
 
 
 def _edit_panels(path, fn, redigest=False):
-    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest
+    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest, seal
 
     with h5py.File(path, "r+") as f:
         fn(f["panels"])
         if redigest:  # a crafted file: the attacker recomputes the digest
             f.attrs[DIGEST_ATTR] = content_digest(f)
+    if redigest:
+        seal(path)  # ... and the seal of the file's bytes
 
 
 def _replace(name, fn):
@@ -119,6 +121,8 @@ def test_edited_profile_values_are_refused(tmp_path, edit):
 
 
 def test_every_result_file_carries_a_verified_digest(tmp_path):
+    from capelastic.results._hdf5 import seal
+
     m = ce.SlenderModel(ce.NeoHookean(), 20.0)
     for i, r in enumerate((m.coexistence(), m.selected_state(1.0))):
         path = tmp_path / f"r{i}.h5"
@@ -130,6 +134,7 @@ def test_every_result_file_carries_a_verified_digest(tmp_path):
             ce.read_result(path)
         with h5py.File(path, "r+") as f:
             del f.attrs["content_sha256"]
+        seal(path)  # the seal recomputed too: the in-file digest is still required
         with pytest.raises(ce.CheckpointError, match="no content digest"):
             type(r).from_hdf5(path)
 
@@ -149,3 +154,63 @@ def test_results_never_overwrite_silently(tmp_path, capsys):
     assert main(["coexistence", "--alpha", "12", "-o", str(path), "--overwrite", "--json"]) == 0
     capsys.readouterr()
     assert ce.read_result(path).alpha == 12.0
+
+
+def test_every_writer_seals_its_file(tmp_path):
+    """Result files, evolution files (while written and after to_hdf5) and sweep files all end
+    with a seal that matches their bytes (the check that runs before h5py parses a file)."""
+    from capelastic.results._hdf5 import seal_state
+
+    m = ce.SlenderModel(ce.NeoHookean(), 50.0)
+    paths = [m.coexistence().to_hdf5(tmp_path / "co.h5")]
+    run = m.evolve(Oh=1.0, length=16.0, n=32, mode=1, t_end=1.0, output=tmp_path / "run.h5", progress=False)
+    paths += [tmp_path / "run.h5", run.to_hdf5(tmp_path / "run2.h5") or tmp_path / "run2.h5"]
+    ce.sweep(study_coexistence, {"alpha": [10.0]}, output=tmp_path / "sw.h5", progress=False)
+    paths.append(tmp_path / "sw.h5")
+    for p in paths:
+        assert seal_state(p) == "sealed", p
+        ce.read_result(p) if p.name != "sw.h5" else ce.SweepResult.from_hdf5(p)
+
+
+def test_only_files_not_proved_intact_by_their_seal_are_probed(tmp_path, monkeypatch):
+    """A sealed file is read without a probe process; a growing file whose seal went stale (a run
+    killed between a write and its seal) and a file whose user block is damaged are probed and
+    then read as usual; a written-once file that does not match its seal is refused unread."""
+    import subprocess
+
+    from capelastic.results import _hdf5
+
+    calls = []
+    real = subprocess.run
+
+    def counting(*a, **k):
+        calls.append(a[0])
+        return real(*a, **k)
+
+    monkeypatch.setattr(_hdf5.subprocess, "run", counting)
+    path = tmp_path / "sw.h5"
+    ce.sweep(study_coexistence, {"alpha": [10.0, 20.0]}, output=path, progress=False)
+    ref = ce.SweepResult.from_hdf5(path)
+    assert calls == []
+    with h5py.File(path, "a") as f:
+        f.attrs["note"] = "touched after the seal"
+    assert _hdf5.seal_state(path) == "stale"
+    again = ce.SweepResult.from_hdf5(path)
+    assert len(calls) == 1 and again.results == ref.results
+
+    co = tmp_path / "co.h5"
+    obj = ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence()
+    obj.to_hdf5(co)
+    raw = bytearray(co.read_bytes())
+    raw[3] ^= 0x01  # the seal's magic: the block is no seal any more, the HDF5 body is intact
+    co.write_bytes(bytes(raw))
+    assert _hdf5.seal_state(co) == "damaged"
+    assert ce.read_result(co).h1 == obj.h1 and len(calls) == 2
+    obj.to_hdf5(co, overwrite=True)
+    raw = bytearray(co.read_bytes())
+    raw[-1] ^= 0x01  # the last byte of the body
+    co.write_bytes(bytes(raw))
+    assert _hdf5.seal_state(co) == "broken"
+    with pytest.raises(ce.CheckpointError, match="SHA-256 digest"):
+        ce.read_result(co)
+    assert len(calls) == 2

@@ -945,18 +945,26 @@ def test_round_trip_and_truncated_files(result_files, tmp_path, kind):
               "a truncated file was read", k)
 
 
-def _flip_child(original: str, workdir: str, n_flips: int, seed: int) -> None:
+def _flip_child(original: str, workdir: str, n_flips: int, seed: int, unsealed: bool = False) -> None:
     """Child process of the flip fuzz (a crash of HDF5 must not take pytest down): flips one bit of
     ``original`` per trial, reads it with ce.read_result and prints one line per trial before reading
-    ("trial pos bit") and one JSON summary at the end; the reference is the intact file read back."""
+    ("trial pos bit") and one JSON summary at the end; the reference is the intact file read back.
+    ``unsealed``: the seal is removed (an older version's file) and only the HDF5 body is flipped, so
+    the probe process and the in-file checks (digest, fletcher32, physics) are what refuse it."""
     import pathlib
 
+    from capelastic.results._hdf5 import USERBLOCK
+
     ref = _values(ce.read_result(original))
-    raw = pathlib.Path(original).read_bytes()
+    raw = bytearray(pathlib.Path(original).read_bytes())
+    lo = 0
+    if unsealed:
+        raw[:USERBLOCK] = bytes(USERBLOCK)
+        lo = USERBLOCK
     rng = random.Random(seed)
     bad = []
     for i in range(n_flips):
-        pos, bit = rng.randrange(len(raw)), 1 << rng.randrange(8)
+        pos, bit = rng.randrange(lo, len(raw)), 1 << rng.randrange(8)
         b = bytearray(raw)
         b[pos] ^= bit
         p = pathlib.Path(workdir) / "flip.h5"
@@ -979,7 +987,7 @@ def _flip_child(original: str, workdir: str, n_flips: int, seed: int) -> None:
     print(json.dumps({"bad": bad}), flush=True)
 
 
-def _flip_fuzz(result_files, tmp_path, kind, n_flips, seed):
+def _flip_fuzz(result_files, tmp_path, kind, n_flips, seed, unsealed=False):
     import subprocess
     import sys
     import textwrap
@@ -989,7 +997,7 @@ def _flip_fuzz(result_files, tmp_path, kind, n_flips, seed):
         import sys
         sys.path.insert(0, {os.path.dirname(__file__)!r})
         import test_stress
-        test_stress._flip_child({str(paths[kind])!r}, {str(tmp_path)!r}, {n_flips}, {seed})
+        test_stress._flip_child({str(paths[kind])!r}, {str(tmp_path)!r}, {n_flips}, {seed}, {unsealed!r})
     """)
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=30 * HANG_S)
     lines = proc.stdout.strip().splitlines()
@@ -1008,23 +1016,32 @@ def test_flipped_bytes(result_files, tmp_path, kind):
     _flip_fuzz(result_files, tmp_path, kind, 200, seed=1)
 
 
-_SEGFAULT = ("DEFECT (crash, open at 4769461; HDF5 2.0.0 / h5py 3.16.0): one flipped bit in the size field of a "
-             "string attribute message kills the interpreter with SIGSEGV inside h5py attrs.__getitem__, called from "
-             "results/_hdf5.py content_digest (verify_digest): ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence()"
-             ".to_hdf5(p); flip bit 0x02 of byte 1657 (the 'material' attribute); ce.read_result(p) -> exit -11. "
-             "Upstream bug, but read_result gives no CheckpointError and no way to survive it in-process")
+@pytest.mark.parametrize("kind", ["coexistence", "front", "selected"])
+def test_flipped_bytes_of_an_unsealed_file(result_files, tmp_path, kind):
+    """Files without a seal (written before it): each read costs a probe process, so fewer flips."""
+    _flip_fuzz(result_files, tmp_path, kind, 15, seed=3, unsealed=True)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("kind", [pytest.param("coexistence", marks=pytest.mark.xfail(strict=True, reason=_SEGFAULT)),
-                                  "front",
-                                  pytest.param("selected", marks=pytest.mark.xfail(strict=True, reason=_SEGFAULT))])
+@pytest.mark.parametrize("kind", ["coexistence", "front", "selected"])
+def test_flipped_bytes_of_an_unsealed_file_long(result_files, tmp_path, kind):
+    _flip_fuzz(result_files, tmp_path, kind, 400, seed=4, unsealed=True)
+
+
+#: Found by this suite (fixed since): one flipped bit in the size field of a string attribute message killed the
+#: interpreter with SIGSEGV inside h5py attrs.__getitem__ (HDF5 2.0.0 / h5py 3.16.0), before any check of ours could
+#: refuse the file: ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence().to_hdf5(p); flip bit 0x02 of the byte 17
+#: after the first 'material' (the attribute name); ce.read_result(p) -> exit -11.  Now every file carries a seal (the
+#: SHA-256 of its bytes in the HDF5 user block) checked before h5py parses it, and a file that cannot be proved intact
+#: by its seal (no seal: files of older versions, runs killed before their next seal) is first read by a probe process.
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", ["coexistence", "front", "selected"])
 def test_flipped_bytes_long(result_files, tmp_path, kind):
     _flip_fuzz(result_files, tmp_path, kind, 3000, seed=2)
 
 
-@pytest.mark.xfail(strict=True, reason=_SEGFAULT)
-def test_flipped_attribute_size_does_not_crash(tmp_path):
+@pytest.mark.parametrize("sealed", [True, False], ids=["sealed", "seal-removed"])
+def test_flipped_attribute_size_does_not_crash(tmp_path, sealed):
     import subprocess
     import sys
     import textwrap
@@ -1034,18 +1051,23 @@ def test_flipped_attribute_size_does_not_crash(tmp_path):
         p = {str(tmp_path / "co.h5")!r}
         ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence().to_hdf5(p)
         b = bytearray(open(p, "rb").read())
-        assert b[1640:1648] == b"material", bytes(b[1640:1648])
-        b[1657] ^= 0x02
+        i = b.find(b"material")
+        assert i > 0
+        b[i + 17] ^= 0x02
+        if not {sealed!r}:
+            b[:512] = bytes(512)  # an unsealed file (an older version's, or a run killed before its seal)
         open(p, "wb").write(bytes(b))
         try:
             ce.read_result(p)
             print("read")
-        except ce.CheckpointError:
-            print("refused")
+        except ce.CheckpointError as exc:
+            print("refused:", exc)
     """)
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=HANG_S)
-    check(proc.returncode == 0 and proc.stdout.strip() == "refused",
-          f"exit {proc.returncode}, stdout {proc.stdout!r}, stderr {proc.stderr[-800:]!r}", "flip byte 1657 xor 0x02")
+    out = proc.stdout.strip()
+    want = "SHA-256 digest" if sealed else "crashes the HDF5 library"
+    check(proc.returncode == 0 and out.startswith("refused:") and want in out,
+          f"exit {proc.returncode}, stdout {proc.stdout!r}, stderr {proc.stderr[-800:]!r}", "flipped attribute size")
 
 
 def _flip_at(path, needle: bytes, offset: int, bit: int):
@@ -1159,7 +1181,7 @@ def _edit_cases():
 
 @pytest.mark.parametrize("kind,name,redigest", _edit_cases())
 def test_edited_values(result_files, tmp_path, kind, name, redigest):
-    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest
+    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest, seal
 
     objs, paths = result_files
     edits = {**EDITS_ALL, **EDITS_FIELDS, **EDITS_PROFILE}
@@ -1173,6 +1195,8 @@ def test_edited_values(result_files, tmp_path, kind, name, redigest):
             edits[name](f)
         if redigest:
             f.attrs[DIGEST_ATTR] = content_digest(f)
+    if redigest:
+        seal(p)  # ... and the seal of the file's bytes
     outcome = read_checked(p, objs[kind], f"{kind} file, {name}, digest {'recomputed' if redigest else 'left'}")
     if not redigest:
         check(outcome == "refused" or name in ("extra attribute",), "an edited file was read", name)
@@ -1197,7 +1221,7 @@ class _Scoped:
 
 def test_crafted_profile_volume_is_refused(tmp_path):
     """Found by this suite (fixed in 4769461): V_total * 1.01 with the digest recomputed read back a 1% wrong volume."""
-    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest
+    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest, seal
 
     prof = ce.SlenderModel(ce.NeoHookean(), 20.0).selected_state(1.0).profile
     p = tmp_path / "per.h5"
@@ -1205,12 +1229,13 @@ def test_crafted_profile_volume_is_refused(tmp_path):
     with h5py.File(p, "r+") as f:
         f["panels"].attrs["V_total"] = f["panels"].attrs["V_total"] * 1.01
         f.attrs[DIGEST_ATTR] = content_digest(f)
+    seal(p)
     read_checked(p, prof, "periodic profile with V_total * 1.01, digest recomputed")
 
 
 def test_crafted_profile_small_tension_shift_is_refused(result_files, tmp_path):
     """Found by this suite (fixed in 4769461): Tbar * (1 + 1e-6) was accepted (allowed 1e-6 * scale)."""
-    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest
+    from capelastic.results._hdf5 import DIGEST_ATTR, content_digest, seal
 
     objs, paths = result_files
     p = tmp_path / "t.h5"
@@ -1218,6 +1243,7 @@ def test_crafted_profile_small_tension_shift_is_refused(result_files, tmp_path):
     with h5py.File(p, "r+") as f:
         f["panels"].attrs["Tbar"] = f["panels"].attrs["Tbar"] * (1 + 1e-6)
         f.attrs[DIGEST_ATTR] = content_digest(f)
+    seal(p)
     read_checked(p, objs["front"], "front with Tbar * (1 + 1e-6), digest recomputed")
 
 

@@ -5,8 +5,13 @@ numeric parameters (rebuilt through the material registry, never eval'ed)."""
 from __future__ import annotations
 
 import datetime as _dt
+import hashlib
 import json
+import os
 import platform
+import re
+import subprocess
+import sys
 
 import h5py
 import numpy as np
@@ -71,9 +76,11 @@ def open_result(path, kind: str | tuple[str, ...], mode: str = "r") -> h5py.File
     """Open a capelastic file and check that it holds a result of the expected kind.
 
     Raises :class:`~capelastic.CheckpointError` for a file that is not HDF5, not capelastic's or
-    of another kind.
+    of another kind, or whose seal (:func:`check_integrity`) says it is damaged -- before the HDF5
+    library parses any of it.
     """
     kinds = (kind,) if isinstance(kind, str) else tuple(kind)
+    check_integrity(path)
     try:
         f = h5py.File(path, mode)
     except (OSError, ValueError, RuntimeError) as exc:
@@ -162,3 +169,106 @@ def verify_digest(f: h5py.File, path) -> None:
 
 def _plain_str(v) -> str:
     return v.decode() if isinstance(v, bytes) else str(v)
+
+
+# ---------------------------------------------------------------------- the seal
+#: Bytes reserved before the HDF5 superblock (an HDF5 "user block", which the library never reads
+#: or writes after creating it): the file's seal, the SHA-256 of every byte after it.
+USERBLOCK = 512
+_SEAL_MAGIC = b"capelastic-seal-v1 "
+_SEAL_RE = re.compile(rb"([FL]) sha256=([0-9a-f]{64})\n\0*\Z")
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+#: Seconds a probe of an unsealed file may take before the file is refused as hanging the reader.
+PROBE_TIMEOUT_S = 120.0
+
+
+def _body_sha256(fh) -> str:
+    fh.seek(USERBLOCK)
+    h = hashlib.sha256()
+    for chunk in iter(lambda: fh.read(1 << 20), b""):
+        h.update(chunk)
+    return h.hexdigest()
+
+
+def seal(path, *, final: bool = True) -> bool:
+    """Write into the file's user block the SHA-256 of every byte after it (the file closed).
+
+    ``final=True`` for files written once, atomically (:meth:`Result.to_hdf5`): a mismatch later
+    means damage and the file is refused.  ``final=False`` for files that grow in place (evolution
+    runs, sweeps): a run killed between a write and its next seal leaves a stale seal, so a mismatch
+    only costs a probe (:func:`check_integrity`).  Returns False (and writes nothing) for a file
+    without a user block (written by capelastic 0.x before the seal)."""
+    with open(path, "r+b") as fh:
+        if fh.read(len(_HDF5_SIGNATURE)) == _HDF5_SIGNATURE:
+            return False
+        block = _SEAL_MAGIC + (b"F" if final else b"L") + b" sha256=" + _body_sha256(fh).encode() + b"\n"
+        fh.seek(0)
+        fh.write(block.ljust(USERBLOCK, b"\0"))
+    return True
+
+
+def seal_state(path) -> str:
+    """``"sealed"`` (the bytes match the seal), ``"broken"`` (a final seal that does not match),
+    ``"stale"`` (a growing file's seal that does not match), ``"unsealed"`` (an empty user
+    block), ``"absent"`` (no user block) or ``"damaged"`` (a user block that is not a seal)."""
+    with open(path, "rb") as fh:
+        block = fh.read(USERBLOCK)
+        if block[: len(_HDF5_SIGNATURE)] == _HDF5_SIGNATURE:
+            return "absent"
+        if len(block) == USERBLOCK and not any(block):
+            return "unsealed"
+        m = _SEAL_RE.match(block[len(_SEAL_MAGIC):]) if block.startswith(_SEAL_MAGIC) else None
+        if m is None:
+            return "damaged"
+        if _body_sha256(fh) == m.group(2).decode():
+            return "sealed"
+        return "broken" if m.group(1) == b"F" else "stale"
+
+
+_PROBE = """\
+import sys, h5py
+def walk(g):
+    for k in g.attrs:
+        g.attrs[k]
+    if isinstance(g, h5py.Dataset):
+        g[()]
+        return
+    for k in g:
+        walk(g[k])
+with h5py.File(sys.argv[1], "r") as f:
+    walk(f)
+"""
+
+
+def check_integrity(path) -> None:
+    """Refuse a damaged file before the HDF5 library parses it in this process.
+
+    A sealed file is checked by its SHA-256 alone (a flipped bit or an edit anywhere is refused).
+    Some damage crashes the HDF5 library itself (measured, HDF5 2.0 / h5py 3.16: one flipped bit in
+    the size field of a string attribute, SIGSEGV), which no in-process check can survive; so a
+    file that cannot be proved intact by its seal (no seal, or a growing file killed before its
+    next seal) is first read completely by a child process, and refused if that crashes or hangs.
+
+    Raises
+    ------
+    CheckpointError
+        Naming the path and what is wrong.
+    """
+    try:
+        state = seal_state(path)
+    except OSError as exc:
+        raise CheckpointError(f"{path}: cannot be read ({exc})") from None
+    if state == "sealed":
+        return
+    if state == "broken":
+        raise CheckpointError(f"{path}: the file does not match its SHA-256 digest (the seal in its HDF5 user "
+                              "block): it was edited or is corrupt; refusing to read it")
+    try:
+        proc = subprocess.run([sys.executable, "-c", _PROBE, os.fspath(path)], capture_output=True,
+                              timeout=PROBE_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        raise CheckpointError(f"{path}: reading this {state} file hangs the HDF5 library "
+                              f"(> {PROBE_TIMEOUT_S:g} s in a probe); refusing it") from None
+    if proc.returncode < 0:
+        raise CheckpointError(f"{path}: the file is damaged: reading it crashes the HDF5 library (signal "
+                              f"{-proc.returncode} in a probe of this {state} file); refusing it")

@@ -29,7 +29,8 @@ import attrs
 import numpy as np
 
 from ..errors import CheckpointError
-from ._hdf5 import (DIGEST_ATTR, FORMAT, READ_ERRORS, content_digest, open_result, provenance as _provenance,
+from ._hdf5 import (DIGEST_ATTR, FORMAT, READ_ERRORS, USERBLOCK, content_digest, open_result, provenance as _provenance,
+                    seal,
                     read_material, verify_digest, write_header)
 
 _KINDS: dict[str, type] = {}
@@ -130,11 +131,12 @@ class Result:
         fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
         os.close(fd)
         try:
-            with h5py.File(tmp, "w") as f:
+            with h5py.File(tmp, "w", userblock_size=USERBLOCK) as f:
                 self._write(f)
                 if self.DIGESTED:
                     f.flush()
                     f.attrs[DIGEST_ATTR] = content_digest(f)
+            seal(tmp, final=True)
             os.replace(tmp, path)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)

@@ -24,7 +24,7 @@ import hashlib
 import numpy as np
 
 from ..errors import CheckpointError
-from ._hdf5 import open_result, read_material, write_dataset, write_header
+from ._hdf5 import USERBLOCK, open_result, read_material, seal, write_dataset, write_header
 
 
 def _sha(a: np.ndarray) -> str:
@@ -57,7 +57,7 @@ class EvolutionFile:
     def create(cls, path, kind, *, material, params: dict, grids: dict, snapshot_fields: dict, diagnostics: dict):
         import h5py
 
-        f = h5py.File(path, "w")
+        f = h5py.File(path, "w", userblock_size=USERBLOCK)
         write_header(f, kind, material=material, params=params)
         for name, (data, unit, desc) in grids.items():
             write_dataset(f, name, data, unit, desc)
@@ -136,7 +136,11 @@ class EvolutionFile:
         f.flush()
 
     def close(self) -> None:
+        """Close the file and seal it (a growing file: a run killed before this leaves the seal
+        stale, which costs the next reader a probe, never the run)."""
+        path = self.f.filename
         self.f.close()
+        seal(path, final=False)
 
 
 def read_checkpoint(path, kind, *, want: dict, material, shapes: dict, snapshot_fields) -> dict:

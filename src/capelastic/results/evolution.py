@@ -114,10 +114,10 @@ class EvolutionResult(Result):
             raise FileExistsError(f"{path} exists; pass overwrite=True to replace it")
 
         from ..materials import material_from_dict
-        from ._hdf5 import write_dataset, write_header
+        from ._hdf5 import USERBLOCK, seal, write_dataset, write_header
 
         mat = material_from_dict(dict(self.params["material"]), allow_import=False)
-        with h5py.File(path, "w") as f:
+        with h5py.File(path, "w", userblock_size=USERBLOCK) as f:
             write_header(f, _KIND, material=mat, params={k: v for k, v in self.params.items() if k != "material"})
             f.attrs["status"] = str(self.status)
             f.attrs["stats"] = json.dumps(self.stats)
@@ -135,6 +135,7 @@ class EvolutionResult(Result):
                     "error": np.zeros_like(self.t)}
             for name in _DIAG:
                 write_dataset(d, name, cols[name], "see evolve()")
+        seal(path, final=True)
 
     @classmethod
     def _read(cls, f, path) -> "EvolutionResult":

@@ -37,7 +37,7 @@ import h5py
 import numpy as np
 
 from ..errors import CheckpointError
-from ..results._hdf5 import open_result
+from ..results._hdf5 import USERBLOCK, open_result, seal
 from ..results.sweep import KIND, SweepResult, _init_file, _read_file, _read_table, _write_point  # noqa: F401
 
 __all__ = ["SweepResult", "sweep", "make_grid", "study_coexistence", "study_critical_point", "study_fastest_mode",
@@ -259,7 +259,7 @@ def sweep(func: Callable[..., dict], grid, n_jobs: int | None = None, backend: s
                 raise
         else:
             output.parent.mkdir(parents=True, exist_ok=True)
-            f = h5py.File(output, "w")
+            f = h5py.File(output, "w", userblock_size=USERBLOCK)
             _init_file(f, fname, names, points)
             f.flush()
             prior = None
@@ -282,6 +282,7 @@ def sweep(func: Callable[..., dict], grid, n_jobs: int | None = None, backend: s
     finally:
         if f is not None:
             f.close()
+            seal(output, final=False)  # a growing file: a kill before this leaves a stale seal (a probe)
     return SweepResult(function=fname, names=names, points=points, results=results, errors=errs, seconds=seconds)
 
 
