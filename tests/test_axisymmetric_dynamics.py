@@ -314,3 +314,36 @@ def test_damaged_evolution_files_are_refused(nh10, tmp_path):
             edit(f)
         with pytest.raises(ce.CheckpointError):
             ce.read_result(p)
+
+
+def test_a_map_that_cannot_be_built_falls_back_then_is_a_clear_error(nh10, monkeypatch):
+    """A rebuilt map whose series folds (seen with space_tol = 1e-3 at alpha = 50: a raw
+    ValueError from MonotoneSeries, then Z'(s) = -77 at the nodes) is retried without the cluster
+    bump; if that folds too the run stops with a ConvergenceError naming space_tol."""
+    from capelastic.models import axisymmetric_fields as fields
+    from capelastic.solvers.axisymmetric import dynamics
+
+    real = fields.map_from_state
+    calls = []
+
+    def clustered_fails(cell, x, *, cluster=True):
+        calls.append(cluster)
+        if cluster:
+            raise ValueError("MonotoneSeries: the series is not increasing on its interval")
+        return real(cell, x, cluster=False)
+
+    monkeypatch.setattr(dynamics, "map_from_state", clustered_fails)
+    kw = dict(_RESTART_KW, checkpoint_every=100)
+    run = nh10.evolve(**kw)
+    assert run.remaps and all(rec["cluster"] is False for rec in run.remaps)
+    assert calls.count(True) == calls.count(False) == len(run.remaps)
+    assert run.error_estimate <= run.tolerance
+
+    def folding(cell, x, *, cluster=True):
+        amap = real(cell, x, cluster=cluster)
+        amap.dZ = lambda s: np.cos(np.asarray(s, dtype=float))  # negative beyond s = pi/2
+        return amap
+
+    monkeypatch.setattr(dynamics, "map_from_state", folding)
+    with pytest.raises(ce.ConvergenceError, match="space_tol"):
+        nh10.evolve(**kw)

@@ -165,9 +165,27 @@ class AxisymmetricDynamics:
         return (self.alpha * self.cw * self.te / (2 * be),
                 np.broadcast_to(self.alpha * self.cwz, self.cwz.shape))
 
-    def mass_inverse(self, u) -> np.ndarray:
-        """Inverse of the kinetic mass matrix (block diagonal in s: inverted block by block)."""
-        return self._blocks(*self._mass_weights(self.Vb @ self._fields(u)["b"]), invert=True)
+    def mass_inverse(self, u, sparse: bool = False):
+        """Inverse of the kinetic mass matrix (block diagonal in s: inverted block by block); a
+        scipy CSR matrix if ``sparse`` (its products cost the blocks, not nu^2)."""
+        w = self._mass_weights(self.Vb @ self._fields(u)["b"])
+        return self._sparse_blocks(*w, invert=True) if sparse else self._blocks(*w, invert=True)
+
+    def _sparse_blocks(self, db, dw, invert: bool = False):
+        """:meth:`_blocks` as a CSR matrix (the radial blocks stacked and inverted at once)."""
+        import scipy.sparse as sps
+
+        rows, cols, vals = [], [], []
+        for V, d, ib in ((self.Vb, db, self._ib), (self.Vz, dw, self._iw)):
+            B = np.einsum("ei,ek,ej->kij", V, d, V)
+            if invert:
+                B = np.linalg.inv(B)
+            idx = np.asarray(ib)
+            rows.append(np.broadcast_to(idx[:, :, None], B.shape).ravel())
+            cols.append(np.broadcast_to(idx[:, None, :], B.shape).ravel())
+            vals.append(B.ravel())
+        return sps.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                              shape=(self.nu, self.nu))
 
     def inertia_jacobians(self, u, v, a):
         """(d/du, d/dv, d/da) of :meth:`inertia` (dense, block-diagonal in s)."""

@@ -91,18 +91,27 @@ class MirrorGrid:
     @staticmethod
     def eval_cos(coefficients, s, derivative: int = 0):
         r""":math:`\sum_m a_m \cos(m s)` (or its ``derivative``-th derivative) at ``s`` (any shape)
-        for coefficients along the last axis of ``coefficients`` (broadcast against ``s[..., None]``)."""
-        a = np.asarray(coefficients)
-        m = np.arange(a.shape[-1])
-        arg = np.asarray(s, dtype=float)[..., None] * m
-        fn = (np.cos, lambda y: -np.sin(y), lambda y: -np.cos(y), np.sin)[derivative % 4]
-        return np.sum(fn(arg) * m**derivative * a, axis=-1)
+        for coefficients along the last axis of ``coefficients`` (broadcast against ``s``):
+        the real part of :math:`\sum_m a_m (\mathrm i m)^d e^{\mathrm i m s}`."""
+        return _trig_series(coefficients, s, derivative, 0).real
 
     @staticmethod
     def eval_sin(coefficients, s, derivative: int = 0):
         r""":math:`\sum_{m \ge 1} c_m \sin(m s)` (or a derivative) at ``s``; see :meth:`eval_cos`."""
-        c = np.asarray(coefficients)
-        m = np.arange(1, c.shape[-1] + 1)
-        arg = np.asarray(s, dtype=float)[..., None] * m
-        fn = (np.sin, np.cos, lambda y: -np.sin(y), lambda y: -np.cos(y))[derivative % 4]
-        return np.sum(fn(arg) * m**derivative * c, axis=-1)
+        return _trig_series(coefficients, s, derivative, 1).imag
+
+
+def _trig_series(coefficients, s, derivative: int, first: int):
+    r""":math:`\sum_k c_k (\mathrm i m_k)^d z^{m_k}`, :math:`m_k = k + ` ``first``, :math:`z = e^{\mathrm i s}`,
+    by Horner's rule: one complex multiply-add per mode on the points instead of a trigonometric
+    function per (point, mode) -- the off-grid evaluations of the map rebuilds were a sixth of a
+    full-dynamics run.  On :math:`|z| = 1` its rounding error is that of the direct sum,
+    :math:`O(M\varepsilon\sum|c_k m_k^d|)`."""
+    c = np.asarray(coefficients)
+    m = np.arange(first, first + c.shape[-1])
+    w = c * (1j * m) ** int(derivative) if derivative else c.astype(complex)
+    z = np.exp(1j * np.asarray(s, dtype=float))
+    acc = np.zeros(np.broadcast_shapes(z.shape, c.shape[:-1]), dtype=complex)
+    for k in range(c.shape[-1] - 1, -1, -1):
+        acc = acc * z + w[..., k]
+    return acc * z if first else acc

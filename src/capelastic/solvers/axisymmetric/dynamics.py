@@ -144,14 +144,14 @@ class Run:
             if np.max(np.abs(g)) <= tol:
                 break
             G = c.constraint_jacobian(x)
-            MiGt = d.mass_inverse(y[d.su]) @ G.T
+            MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
             y[d.su] -= MiGt @ np.linalg.solve(G @ MiGt, g)
         else:
             raise ConvergenceError(f"projection onto J = 1 after a transfer did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
         x = d.x_of(y)
         G = c.constraint_jacobian(x)
-        MiGt = d.mass_inverse(y[d.su]) @ G.T
+        MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
         y[d.sv] -= MiGt @ np.linalg.solve(G @ MiGt, G @ y[d.sv])
         return y
 
@@ -202,6 +202,33 @@ def _prev_N(N: int, N_min: int) -> int:
     return max(N_min, int(8 * math.floor(N / 1.25 / 8)))
 
 
+def _map_on(run: Run, y, t, tails):
+    """The map rebuilt on the current surface, and whether its monitor has the cluster bump.
+
+    A surface that is itself poorly resolved (space_tol loose, the neck forming) can give a map
+    whose Chebyshev series is not increasing (measured: alpha = 50, n = 8, space_tol = 1e-3 at
+    t ~ 2e3); the bump's steep flanks are then dropped (the plain monitor is smoother), and if that
+    fails too the run stops with a ConvergenceError rather than a map that folds.  The metric is
+    checked on 4097 points, more than any grid the run may use (N_max <= 2048)."""
+    x = run.dyn.x_of(y)
+    errors = []
+    s_check = np.linspace(0.0, np.pi, 4097)
+    for cluster in (True, False):
+        try:
+            amap = map_from_state(run.cell, x, cluster=cluster)
+        except ValueError as exc:
+            errors.append(str(exc))
+            continue
+        dz = np.asarray(amap.dZ(s_check))
+        if np.all(dz > 0) and np.all(np.isfinite(dz)):
+            return amap, cluster
+        errors.append(f"the map folds: min Z'(s) = {np.min(dz):.3g}")
+    raise ConvergenceError(
+        f"no monotone axial map can be built on the current surface at t={t:.6g} (axial tail {tails['axial']:.3g}): "
+        f"{errors[-1]}; the state is not resolved well enough to follow -- use a smaller space_tol",
+        {"t": float(t), "tails": tails, "n": run.n, "N": run.N, "errors": errors})
+
+
 def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = False, N_min: int = 16):
     """Rebuild the map on the current state (and raise N) while the axial tail exceeds space_tol.
     Returns the (possibly new) run and state, or (run, None) if nothing changed.
@@ -217,7 +244,7 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
     if tails["axial"] <= space_tol:
         return run, None
     rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "tails_before": tails}
-    amap = map_from_state(run.cell, run.dyn.x_of(y))
+    amap, rec["cluster"] = _map_on(run, y, t, tails)
     N = run.N
     if larger:
         if N >= N_max:
