@@ -347,3 +347,26 @@ def test_a_map_that_cannot_be_built_falls_back_then_is_a_clear_error(nh10, monke
     monkeypatch.setattr(dynamics, "map_from_state", folding)
     with pytest.raises(ce.ConvergenceError, match="space_tol"):
         nh10.evolve(**kw)
+
+
+def test_transient_converges_geometrically_in_N(nh10):
+    """Order in the axial nodes: the state at t = 25 (neck forming, r_min 0.70), fixed map and fixed
+    dt (so the time error is the same in every run), against N = 56.  Spectral: the error falls
+    geometrically (measured 2.4e-6, 4.5e-9, 6.4e-11, 1.5e-13 at N = 16, 24, 32, 40: a factor
+    70-500 per 8 nodes), and the run's error_estimate (the axial tail) lies above it."""
+    kw = dict(Oh=1.0, length=14.0, n=6, amplitude=0.3, mode=1, t_end=25.0, dt=0.2, space_tol=1.0,
+              steady_tol=0.0, progress=False)
+    ref = nh10.evolve(N=56, **kw)
+    assert not ref.remaps and ref.final_r_min < 0.75
+    Ns = (16, 24, 32, 40)
+    errs, ests = [], []
+    for N in Ns:
+        r = nh10.evolve(N=N, **kw)
+        errs.append(max(abs(r.final_r_min - ref.final_r_min), abs(r.final_r_max - ref.final_r_max)))
+        ests.append(r.error_estimate)
+    errs = np.array(errs)
+    assert np.all(errs[:-1] / errs[1:] >= 20), errs
+    assert errs[-1] < 1e-12, errs
+    slope = np.polyfit(Ns, np.log(errs), 1)[0]
+    assert slope < -0.5, (slope, errs)  # at least a factor e^0.5 per node
+    assert np.all(np.array(ests) >= errs), (ests, errs)
