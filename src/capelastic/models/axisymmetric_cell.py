@@ -445,6 +445,14 @@ class AxisymmetricCell:
                     ll = np.nonzero(ml == m)[0]
                     if ll.size:
                         blk[:, kk, :, ll[0]] = Cm[m]
+            elif su in ("Ie", "Eo"):
+                # one selection, m = sel_u(k): blk[i, k, j, l] = C[m, i, j] Sv[m, l] -- no sum over
+                # m (the general branch below costs N times more for these half of the groups)
+                mk = np.argmax(Su, axis=0)
+                blk = np.einsum("kij,kl->ikjl", Cm[mk], Sv[mk])
+            elif sv in ("Ie", "Eo"):
+                ml = np.argmax(Sv, axis=0)
+                blk = np.einsum("lij,lk->ikjl", Cm[ml], Su[ml])
             else:
                 # blk[i, k, j, l] = sum_m Su[m, k] Sv[m, l] C[m, i, j]
                 T = (Su[:, :, None] * Sv[:, None, :]).reshape(nm, -1)
