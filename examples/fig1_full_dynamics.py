@@ -3,8 +3,8 @@
 The paper time-steps the full problem (inertia, the viscous stress of ``eq:numstress``, surface
 tension) from a perturbed cylinder to its stationary pattern.  Here: one period of the full model's
 fastest wavelength 2 pi / q* (a periodic cell, mirror-symmetric about the bead and the neck), Oh = 1,
-from a 1 % mode-1 perturbation at rest, for alpha = 10, 50, 100; the axial map is rebuilt on the
-current surface as the thread forms.  Plotted like the paper (profiles mirrored about the axis,
+from a 1 % mode-1 perturbation at rest, for alpha = 10, 50, 100 and 500 (the paper's values); the
+axial map is rebuilt on the current surface as the thread forms.  Plotted like the paper (profiles mirrored about the axis,
 stacked by alpha, three periods shown), with the final radii next to the full equilibrium of the
 same period (``periodic_state``) and the slender selected state.
 
@@ -12,8 +12,10 @@ Not the paper's Fig. 1 domain: L = 100 with symmetry at z = 0 and no slip at z =
 boundary) is available for the slender model only (examples/fig1_final_profiles.py); the full
 model runs periodic cells (docs/axisymmetric-dynamics.md).
 
-Run time (2 cores, measured): 3.7 s (alpha = 10), 19 s (alpha = 50), 51 s (alpha = 100), with
-final radii within 2e-8 of the equilibrium; ``--quick`` (alpha = 10, steady_tol 1e-5, about 4 s)
+Run time (2 cores, measured): 3.7 s (alpha = 10), 19 s (alpha = 50), 51 s (alpha = 100), about
+4 min (alpha = 500: 181 steps, final grid (8, 120), 12 map rebuilds; r_min 0.1031533, r_max
+2.1898024, within 3.2e-9 of ``periodic_state``, whose own solve takes another minute), with final
+radii within 2e-8 of the equilibrium; ``--quick`` (alpha = 10, steady_tol 1e-5, about 4 s)
 is what the tests use.
 
 Usage:  python examples/fig1_full_dynamics.py [out.png] [--quick]
@@ -30,7 +32,7 @@ import capelastic as ce
 
 # --------------------------------------------------------------------------- Parameters
 OH = 1.0
-ALPHAS_FULL = [10.0, 50.0, 100.0]
+ALPHAS_FULL = [10.0, 50.0, 100.0, 500.0]
 ALPHAS_QUICK = [10.0]
 
 # --------------------------------------------------------------------------- Material

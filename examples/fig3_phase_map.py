@@ -16,8 +16,9 @@ Reproduces Fig. 3 of Pandey et al. for a neo-Hookean thread at Oh = 1, computed 
   wavelength) at alpha = 10, 20, 50, 100, their r_min and r_max (about 12 s more);
 * with ``--full-dynamics``: filled black squares, final states of the *full axisymmetric dynamics*
   (``AxisymmetricModel.evolve``: one fastest wavelength, a periodic cell from a 1 % mode-1
-  perturbation, Oh = 1) at alpha = 10 and 50 -- the paper's green squares come from such 3-D runs,
-  but on L = 100 from random perturbations, which the full model does not run (about 25 s more).
+  perturbation, Oh = 1) at alpha = 10, 50, 100 and 500 -- the paper's green squares come from such
+  3-D runs, but on L = 100 from random perturbations, which the full model does not run (about
+  5 min more, 4 of them for alpha = 500).
 
 Run time: about 8 s with the kernel cache warm (40 points per curve plus three time-stepped
 runs), about 40 s on a cold cache (the profile, selection and time-stepping modules compile).
@@ -43,7 +44,7 @@ N_ALPHA, QUICK_N_ALPHA = 40, 8
 DYNAMICS_ALPHA = (10.0, 50.0, 200.0)
 FULL_ALPHA = (10.0, 20.0, 50.0, 100.0)
 FULL_TOL = 1e-8
-FULL_DYNAMICS_ALPHA = (10.0, 50.0)
+FULL_DYNAMICS_ALPHA = (10.0, 50.0, 100.0, 500.0)
 DEFAULT_OUT = "fig3_phase_map.png"
 
 # --------------------------------------------------------------------------- Material
