@@ -260,12 +260,22 @@ def test_restart_refuses_a_different_run(nh10, tmp_path):
     (dict(rtol=0.0), "rtol"),
     (dict(space_tol=float("nan")), "space_tol"),
     (dict(t_end=np.inf, steady_tol=0.0), "steady_tol"),
+    (dict(n_r=8), "n=6 and n_r=8"),
+    (dict(n_z=24), "N=16 and n_z=24"),
 ])
 def test_bad_input(nh10, kw, match):
     base = dict(Oh=1.0, length=10.0, n=6, N=16, t_end=1.0)
     base.update(kw)
     with pytest.raises(ValueError, match=match):
         nh10.evolve(**base)
+
+
+def test_grid_names_of_the_issue_are_the_same_parameters(nh10):
+    """n_r, n_z (radial x axial points, as the paper counts them) are n, N."""
+    kw = dict(Oh=1.0, length=10.0, t_end=1.0, steady_tol=0.0)
+    a = nh10.evolve(n=6, N=16, **kw)
+    b = nh10.evolve(n_r=6, n_z=16, **kw)
+    assert np.array_equal(a.h, b.h) and a.stats["final_grid"] == b.stats["final_grid"] == [6, 16]
 
 
 def test_liquid_and_existing_output_are_refused(tmp_path):

@@ -313,7 +313,14 @@ def _peek_checkpoint(path):
     return int(grid[0]), int(grid[1]), nmap
 
 
-def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01, mode=1, seed=None, restart=None,
+def _alias(name, value, alias, alias_value, default):
+    """One of two spellings of a parameter (the issue's ``n_r``/``n_z`` and ``n``/``N``)."""
+    if value is not None and alias_value is not None and value != alias_value:
+        raise ValueError(f"{name}={value!r} and {alias}={alias_value!r} name the same parameter: give one")
+    return default if value is None and alias_value is None else (value if value is not None else alias_value)
+
+
+def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="periodic", amplitude=0.01, mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
            checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-3,
            space_tol=1e-6, remap_every=1, N_max=256, progress=None) -> AxisymmetricEvolution:
@@ -330,8 +337,10 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
     length : float
         Period L (units :math:`h_0`).
     n, N : int
-        Radial nodes (>= 4) and initial axial nodes (>= 16) of the half cell; N grows when the
-        axial tail demands it.
+        Radial nodes (>= 4, default 8) and initial axial nodes (>= 16, default 32) of the half
+        cell; N grows when the axial tail demands it.
+    n_r, n_z : int, optional
+        The same as ``n`` and ``N`` (the names of the paper's grid, radial x axial points).
     boundary : {"periodic"}
         A thread periodic in z with mirror planes at z = 0 and z = L/2.  (The paper's Fig. 1
         set-up, "paper", is not available for the full model yet: a ValueError.)
@@ -389,8 +398,8 @@ def evolve(model, *, Oh, length, n=8, N=32, boundary="periodic", amplitude=0.01,
     if boundary not in BOUNDARIES:
         raise ValueError(f"boundary={boundary!r}: the full axisymmetric model supports {BOUNDARIES} (the paper's "
                          "Fig. 1 set-up 'paper' is available for the slender model only)")
-    n = check_integer("n", n, 4, "radial nodes", 40)
-    N = check_integer("N", N, 16, "axial nodes", 1024)
+    n = check_integer("n", _alias("n", n, "n_r", n_r, 8), 4, "radial nodes", 40)
+    N = check_integer("N", _alias("N", N, "n_z", n_z, 32), 16, "axial nodes", 1024)
     N_max = check_integer("N_max", N_max, N, "largest axial grid", 2048)
     remap_every = check_integer("remap_every", remap_every, 1, "steps between tail checks")
     checkpoint_every = check_integer("checkpoint_every", checkpoint_every, 1, "steps between checkpoints")
