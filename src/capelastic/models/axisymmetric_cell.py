@@ -401,9 +401,7 @@ class AxisymmetricCell:
         """Rows of the constraint (J - 1 per pressure mode) differentiated with respect to the
         displacement unknowns (the p-u block of :meth:`jacobian`, assembled alone: cheaper)."""
         loc = self._local(x, 2)
-        only = {"e": {}, "s": {}, "p": {"Hup": loc["p"]["Hup"]}}
-        sl = self.field_slices()["p"]
-        return self._assemble(only)[sl, : sl.start]
+        return self._assemble({"e": {}, "s": {}, "p": {"Hup": loc["p"]["Hup"]}}, pu_only=True)
 
     def jacobian(self, x):
         return self.residual_and_jacobian(x)[1]
@@ -423,16 +421,20 @@ class AxisymmetricCell:
             yield fu, A, su, "p", Ap, "Pc", h
             yield "p", Ap, "Pc", fu, A, su, h
 
-    def _assemble(self, loc, scale_p_rows: bool = True) -> np.ndarray:
+    def _assemble(self, loc, scale_p_rows: bool = True, pu_only: bool = False) -> np.ndarray:
         # group the terms by (fu, su, fv, sv) and sum their radial contractions
+        # pu_only: the constraint rows against the displacements alone, (n_p, n_b + n_w)
         groups: dict = {}
         for fu, Au, su, fv, Av, sv, h in self._blocks(loc):
+            if pu_only and not (fu == "p" and fv != "p"):
+                continue
             # C[m, i, j] = sum_e Au[e, i] h[e, m] Av[e, j]
             AA = (Au[:, :, None] * Av[:, None, :]).reshape(Au.shape[0], -1)
             Cm = (h.T @ AA).reshape(h.shape[1], Au.shape[1], Av.shape[1])
             key = (fu, su, fv, sv)
             groups[key] = groups[key] + Cm if key in groups else Cm
-        Jm = np.zeros((self.n_dof, self.n_dof))
+        row0 = self.offsets["p"] if pu_only else 0
+        Jm = np.zeros((self.sizes["p"], row0) if pu_only else (self.n_dof, self.n_dof))
         for (fu, su, fv, sv), Cm in groups.items():
             Su, Sv = self.S[su], self.S[sv]
             nm, ni, nj = Cm.shape
@@ -457,8 +459,10 @@ class AxisymmetricCell:
                 # blk[i, k, j, l] = sum_m Su[m, k] Sv[m, l] C[m, i, j]
                 T = (Su[:, :, None] * Sv[:, None, :]).reshape(nm, -1)
                 blk = (T.T @ Cm.reshape(nm, -1)).reshape(Su.shape[1], Sv.shape[1], ni, nj).transpose(2, 0, 3, 1)
-            ou, ov = self.offsets[fu], self.offsets[fv]
+            ou, ov = self.offsets[fu] - row0, self.offsets[fv]
             Jm[ou:ou + self.sizes[fu], ov:ov + self.sizes[fv]] += blk.reshape(self.sizes[fu], self.sizes[fv])
+        if pu_only:
+            return Jm * (-1.0 / self.p_row_weight.ravel())[:, None] if scale_p_rows else Jm
         if scale_p_rows:
             sl = self.field_slices()["p"]
             Jm[sl] *= (-1.0 / self.p_row_weight.ravel())[:, None]
