@@ -214,3 +214,19 @@ def test_only_files_not_proved_intact_by_their_seal_are_probed(tmp_path, monkeyp
     with pytest.raises(ce.CheckpointError, match="SHA-256 digest"):
         ce.read_result(co)
     assert len(calls) == 2
+
+
+def test_a_probe_that_cannot_start_warns_and_reads(tmp_path, monkeypatch):
+    """Without an interpreter to start (embedded Python), an unsealed file is read in-process as
+    before the seal, with a RuntimeWarning that says so -- not a raw OSError."""
+    from capelastic.results import _hdf5
+
+    co = tmp_path / "co.h5"
+    obj = ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence()
+    obj.to_hdf5(co)
+    raw = bytearray(co.read_bytes())
+    raw[:_hdf5.USERBLOCK] = bytes(_hdf5.USERBLOCK)
+    co.write_bytes(bytes(raw))
+    monkeypatch.setattr(_hdf5.sys, "executable", str(tmp_path / "no-such-python"))
+    with pytest.warns(RuntimeWarning, match="cannot be probed"):
+        assert ce.read_result(co).h1 == obj.h1

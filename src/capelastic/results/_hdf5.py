@@ -269,6 +269,12 @@ def check_integrity(path) -> None:
     except subprocess.TimeoutExpired:
         raise CheckpointError(f"{path}: reading this {state} file hangs the HDF5 library "
                               f"(> {PROBE_TIMEOUT_S:g} s in a probe); refusing it") from None
+    except OSError as exc:  # no usable interpreter to start (an embedded Python): read as before the seal
+        import warnings
+
+        warnings.warn(f"{path}: this {state} file cannot be probed in a child process ({exc}); reading it "
+                      "in this process (a damaged file could crash it)", RuntimeWarning, stacklevel=3)
+        return
     if proc.returncode < 0:
         raise CheckpointError(f"{path}: the file is damaged: reading it crashes the HDF5 library (signal "
                               f"{-proc.returncode} in a probe of this {state} file); refusing it")
