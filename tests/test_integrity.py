@@ -112,12 +112,26 @@ def test_edited_profile_values_are_refused(tmp_path, edit):
     digest, and -- for a crafted file whose digest was recomputed -- by the physics: the panels must
     reproduce the file's own samples h(z) and a constant T, pbar."""
     prof = ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence_profile()
-    for redigest, match in ((False, "SHA-256 digest"), (True, "edited|inconsistent|not an equilibrium|fail to evaluate")):
-        path = tmp_path / f"p{int(redigest)}.h5"
+    cases = ((False, True, "does not match its SHA-256 digest \\(the seal"),  # the seal refuses it unread
+             (False, False, "content does not match its SHA-256 digest"),  # unsealed: the in-file digest does
+             (True, True, "edited|inconsistent|not an equilibrium|fail to evaluate"))
+    for redigest, sealed, match in cases:
+        path = tmp_path / f"p{int(redigest)}{int(sealed)}.h5"
         prof.to_hdf5(path)
         _edit_panels(path, EDITS[edit], redigest)
+        if not sealed:
+            _unseal(path)
         with pytest.raises(ce.CheckpointError, match=match):
             ce.read_result(path)
+
+
+def _unseal(path):
+    """Zero the seal: the file reads like one written before the seal existed."""
+    from capelastic.results._hdf5 import USERBLOCK
+
+    raw = bytearray(path.read_bytes())
+    raw[:USERBLOCK] = bytes(USERBLOCK)
+    path.write_bytes(bytes(raw))
 
 
 def test_every_result_file_carries_a_verified_digest(tmp_path):
@@ -130,7 +144,10 @@ def test_every_result_file_carries_a_verified_digest(tmp_path):
         assert type(ce.read_result(path)) is type(r)
         with h5py.File(path, "r+") as f:
             f.attrs["alpha"] = 20.5  # a plausible edit of a root attribute
-        with pytest.raises(ce.CheckpointError, match="SHA-256 digest"):
+        with pytest.raises(ce.CheckpointError, match="the seal"):
+            ce.read_result(path)
+        _unseal(path)  # without the seal, the in-file digest refuses it
+        with pytest.raises(ce.CheckpointError, match="content does not match its SHA-256 digest"):
             ce.read_result(path)
         with h5py.File(path, "r+") as f:
             del f.attrs["content_sha256"]
@@ -216,17 +233,65 @@ def test_only_files_not_proved_intact_by_their_seal_are_probed(tmp_path, monkeyp
     assert len(calls) == 2
 
 
-def test_a_probe_that_cannot_start_warns_and_reads(tmp_path, monkeypatch):
-    """Without an interpreter to start (embedded Python), an unsealed file is read in-process as
-    before the seal, with a RuntimeWarning that says so -- not a raw OSError."""
+@pytest.mark.parametrize("exe", ["missing", None, ""])
+def test_a_probe_that_cannot_start_warns_and_reads(tmp_path, monkeypatch, exe):
+    """Without an interpreter to start (embedded Python: sys.executable None, empty or gone), an
+    unsealed file is read in-process as before the seal, with a RuntimeWarning that says so --
+    not a raw OSError or TypeError."""
     from capelastic.results import _hdf5
 
     co = tmp_path / "co.h5"
     obj = ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence()
     obj.to_hdf5(co)
-    raw = bytearray(co.read_bytes())
-    raw[:_hdf5.USERBLOCK] = bytes(_hdf5.USERBLOCK)
-    co.write_bytes(bytes(raw))
-    monkeypatch.setattr(_hdf5.sys, "executable", str(tmp_path / "no-such-python"))
+    _unseal(co)
+    monkeypatch.setattr(_hdf5.sys, "executable", str(tmp_path / "no-such-python") if exe == "missing" else exe)
     with pytest.warns(RuntimeWarning, match="cannot be probed"):
         assert ce.read_result(co).h1 == obj.h1
+
+
+def test_the_probe_imports_nothing_from_the_working_directory(tmp_path, monkeypatch):
+    """The probe runs `python -P`: an h5py.py in the working directory is not what it imports."""
+    co = tmp_path / "co.h5"
+    obj = ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence()
+    obj.to_hdf5(co)
+    _unseal(co)
+    marker = tmp_path / "imported"
+    (tmp_path / "h5py.py").write_text(f"open({str(marker)!r}, 'w').close()\n")
+    monkeypatch.chdir(tmp_path)
+    assert ce.read_result(co).h1 == obj.h1
+    assert not marker.exists()
+
+
+def test_a_probe_ending_in_an_unknown_status_is_a_crash(tmp_path, monkeypatch):
+    """Only the probe's own exit codes count as survived: a Windows access violation is a positive
+    status (0xC0000005), not a signal."""
+    import subprocess
+
+    from capelastic.results import _hdf5
+
+    co = tmp_path / "co.h5"
+    ce.SlenderModel(ce.NeoHookean(), 20.0).coexistence().to_hdf5(co)
+    _unseal(co)
+    monkeypatch.setattr(_hdf5.subprocess, "run",
+                        lambda args, **kw: subprocess.CompletedProcess(args, 0xC0000005, b"", b""))
+    with pytest.raises(ce.CheckpointError, match="crashes the HDF5 library"):
+        ce.read_result(co)
+
+
+def test_appending_to_a_final_file_leaves_it_resumable(tmp_path):
+    """A sweep saved with to_hdf5 (a final seal) and then resumed is marked as growing before it is
+    opened for appending: a process killed while appending leaves a stale seal (probed, then read)
+    instead of a broken one (refused forever)."""
+    from capelastic.results._hdf5 import open_result, seal_state
+
+    path = tmp_path / "sw.h5"
+    ce.sweep(study_coexistence, {"alpha": [10.0, 20.0]}, output=tmp_path / "live.h5", progress=False)
+    ce.SweepResult.from_hdf5(tmp_path / "live.h5").to_hdf5(path)
+    assert seal_state(path) == "sealed"
+    f = open_result(path, "sweep", mode="a")
+    f.attrs["appended"] = 1  # ... and the process dies before its seal
+    f.close()
+    assert seal_state(path) == "stale"
+    assert ce.SweepResult.from_hdf5(path).complete
+    assert ce.sweep(study_coexistence, {"alpha": [10.0, 20.0]}, output=path, progress=False).complete
+    assert seal_state(path) == "sealed"

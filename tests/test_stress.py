@@ -1197,6 +1197,10 @@ def test_edited_values(result_files, tmp_path, kind, name, redigest):
             f.attrs[DIGEST_ATTR] = content_digest(f)
     if redigest:
         seal(p)  # ... and the seal of the file's bytes
+    else:  # the seal would refuse every edit unread: without it, the in-file checks must (older files)
+        raw = bytearray(p.read_bytes())
+        raw[:512] = bytes(512)
+        p.write_bytes(bytes(raw))
     outcome = read_checked(p, objs[kind], f"{kind} file, {name}, digest {'recomputed' if redigest else 'left'}")
     if not redigest:
         check(outcome == "refused" or name in ("extra attribute",), "an edited file was read", name)

@@ -81,6 +81,11 @@ def open_result(path, kind: str | tuple[str, ...], mode: str = "r") -> h5py.File
     """
     kinds = (kind,) if isinstance(kind, str) else tuple(kind)
     check_integrity(path)
+    if mode != "r":
+        try:
+            mark_growing(path)
+        except OSError as exc:
+            raise CheckpointError(f"{path}: cannot be opened for appending ({exc})") from None
     try:
         f = h5py.File(path, mode)
     except (OSError, ValueError, RuntimeError) as exc:
@@ -225,19 +230,56 @@ def seal_state(path) -> str:
         return "broken" if m.group(1) == b"F" else "stale"
 
 
+def mark_growing(path) -> None:
+    """Before a file is opened for appending: turn a final seal into a growing one (same digest),
+    so that a process killed while appending leaves a *stale* seal (a probe on the next read), not
+    a broken one that would refuse the file forever."""
+    with open(path, "r+b") as fh:
+        block = fh.read(USERBLOCK)
+        if block.startswith(_SEAL_MAGIC) and block[len(_SEAL_MAGIC):len(_SEAL_MAGIC) + 1] == b"F":
+            fh.seek(len(_SEAL_MAGIC))
+            fh.write(b"L")
+
+
+#: Exit codes of the probe: read completely (0), a Python exception while reading (2: the reader in
+#: this process raises it too, as a CheckpointError), h5py not importable in the child (3).  Any
+#: other outcome -- a signal on POSIX, an access-violation code on Windows -- is a crash.
+_PROBE_OK, _PROBE_RAISED, _PROBE_NO_H5PY = 0, 2, 3
 _PROBE = """\
-import sys, h5py
+import sys
+try:
+    import h5py
+except Exception:
+    sys.exit(3)
 def walk(g):
     for k in g.attrs:
         g.attrs[k]
     if isinstance(g, h5py.Dataset):
-        g[()]
+        if g.shape and g.shape[0] > 1 and g.size * g.dtype.itemsize > (1 << 26):
+            step = max(1, (1 << 26) // max(1, g.dtype.itemsize * (g.size // g.shape[0])))
+            for i in range(0, g.shape[0], step):  # bounded memory for large datasets
+                g[i:i + step]
+        else:
+            g[()]
         return
     for k in g:
         walk(g[k])
-with h5py.File(sys.argv[1], "r") as f:
-    walk(f)
+try:
+    with h5py.File(sys.argv[1], "r") as f:
+        walk(f)
+except Exception:
+    sys.exit(2)
+sys.exit(0)
 """
+#: Files already probed in this process, by (path, size, SHA-256): a resume reads a file twice.
+_PROBED: dict = {}
+
+
+def _cannot_probe(path, state, why) -> None:
+    import warnings
+
+    warnings.warn(f"{path}: this {state} file cannot be probed in a child process ({why}); reading it in this "
+                  "process (a damaged file could crash it)", RuntimeWarning, stacklevel=4)
 
 
 def check_integrity(path) -> None:
@@ -247,7 +289,13 @@ def check_integrity(path) -> None:
     Some damage crashes the HDF5 library itself (measured, HDF5 2.0 / h5py 3.16: one flipped bit in
     the size field of a string attribute, SIGSEGV), which no in-process check can survive; so a
     file that cannot be proved intact by its seal (no seal, or a growing file killed before its
-    next seal) is first read completely by a child process, and refused if that crashes or hangs.
+    next seal) is first read completely by a child process (``python -P``: nothing is imported
+    from the working directory), and refused if that crashes or hangs.
+
+    The seal detects damage, not tampering: anyone can recompute it, and a crafted file with a
+    valid seal is read in this process as before (the in-file digest, checksums and physics checks
+    still apply).  Where no child interpreter can be started (an embedded or frozen Python), an
+    unsealed file is read in this process with a RuntimeWarning.
 
     Raises
     ------
@@ -256,6 +304,7 @@ def check_integrity(path) -> None:
     """
     try:
         state = seal_state(path)
+        st = os.stat(path)
     except OSError as exc:
         raise CheckpointError(f"{path}: cannot be read ({exc})") from None
     if state == "sealed":
@@ -263,18 +312,28 @@ def check_integrity(path) -> None:
     if state == "broken":
         raise CheckpointError(f"{path}: the file does not match its SHA-256 digest (the seal in its HDF5 user "
                               "block): it was edited or is corrupt; refusing to read it")
+    with open(path, "rb") as fh:  # the key is the content: a file rewritten in place is probed again
+        key = (os.path.abspath(path), st.st_size, hashlib.file_digest(fh, "sha256").hexdigest())
+    if key in _PROBED:
+        return
+    exe = sys.executable
+    if not exe or getattr(sys, "frozen", False):
+        _cannot_probe(path, state, "no Python interpreter to start" if not exe else "a frozen application")
+        return
+    timeout = PROBE_TIMEOUT_S + st.st_size / 20e6  # 20 MB/s of slow storage on top
     try:
-        proc = subprocess.run([sys.executable, "-c", _PROBE, os.fspath(path)], capture_output=True,
-                              timeout=PROBE_TIMEOUT_S)
+        proc = subprocess.run([exe, "-P", "-c", _PROBE, os.fspath(path)], capture_output=True,
+                              stdin=subprocess.DEVNULL, timeout=timeout)
     except subprocess.TimeoutExpired:
         raise CheckpointError(f"{path}: reading this {state} file hangs the HDF5 library "
-                              f"(> {PROBE_TIMEOUT_S:g} s in a probe); refusing it") from None
-    except OSError as exc:  # no usable interpreter to start (an embedded Python): read as before the seal
-        import warnings
-
-        warnings.warn(f"{path}: this {state} file cannot be probed in a child process ({exc}); reading it "
-                      "in this process (a damaged file could crash it)", RuntimeWarning, stacklevel=3)
+                              f"(> {timeout:.0f} s in a probe); refusing it") from None
+    except (OSError, ValueError) as exc:  # the interpreter cannot be started
+        _cannot_probe(path, state, exc)
         return
-    if proc.returncode < 0:
-        raise CheckpointError(f"{path}: the file is damaged: reading it crashes the HDF5 library (signal "
-                              f"{-proc.returncode} in a probe of this {state} file); refusing it")
+    if proc.returncode == _PROBE_NO_H5PY:
+        _cannot_probe(path, state, "h5py is not importable there")
+        return
+    if proc.returncode not in (_PROBE_OK, _PROBE_RAISED):
+        raise CheckpointError(f"{path}: the file is damaged: reading it crashes the HDF5 library (exit status "
+                              f"{proc.returncode} of a probe of this {state} file); refusing it")
+    _PROBED[key] = True

@@ -20,11 +20,13 @@ checkpoint) is dropped, so a resumed run continues bit for bit.
 from __future__ import annotations
 
 import hashlib
+import os
+import warnings
 
 import numpy as np
 
 from ..errors import CheckpointError
-from ._hdf5 import USERBLOCK, open_result, read_material, seal, write_dataset, write_header
+from ._hdf5 import USERBLOCK, mark_growing, open_result, read_material, seal, write_dataset, write_header
 
 
 def _sha(a: np.ndarray) -> str:
@@ -86,6 +88,7 @@ class EvolutionFile:
         """Open an existing file for appending, truncated to ``n_diag`` rows and ``n_snap`` snapshots."""
         import h5py
 
+        mark_growing(path)  # a kill while appending leaves a stale seal, never a broken one
         f = h5py.File(path, "a")
         self = cls(f, kind, snapshot_fields, diagnostics)
         for name in self.diag_names:
@@ -137,10 +140,15 @@ class EvolutionFile:
 
     def close(self) -> None:
         """Close the file and seal it (a growing file: a run killed before this leaves the seal
-        stale, which costs the next reader a probe, never the run)."""
-        path = self.f.filename
+        stale, which costs the next reader a probe, never the run).  A seal that cannot be written
+        is a warning: it must not mask the error a failing run is closing its file for."""
+        path = os.path.abspath(self.f.filename)
         self.f.close()
-        seal(path, final=False)
+        try:
+            seal(path, final=False)
+        except OSError as exc:
+            warnings.warn(f"{path}: could not seal the file ({exc}); its next reader probes it", RuntimeWarning,
+                          stacklevel=2)
 
 
 def read_checkpoint(path, kind, *, want: dict, material, shapes: dict, snapshot_fields) -> dict:

@@ -28,6 +28,7 @@ import itertools
 import numbers
 import sys
 import time
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Callable
@@ -239,7 +240,7 @@ def sweep(func: Callable[..., dict], grid, n_jobs: int | None = None, backend: s
 
     f = None
     if output is not None:
-        output = Path(output)
+        output = Path(output).absolute()
         if output.exists():
             f = open_result(output, KIND, mode="a")
             try:
@@ -282,7 +283,10 @@ def sweep(func: Callable[..., dict], grid, n_jobs: int | None = None, backend: s
     finally:
         if f is not None:
             f.close()
-            seal(output, final=False)  # a growing file: a kill before this leaves a stale seal (a probe)
+            try:  # a growing file: a kill before this leaves a stale seal (a probe on the next read)
+                seal(output, final=False)
+            except OSError as exc:  # never mask the error the sweep may be failing with
+                warnings.warn(f"{output}: could not seal the file ({exc})", RuntimeWarning, stacklevel=2)
     return SweepResult(function=fname, names=names, points=points, results=results, errors=errs, seconds=seconds)
 
 
