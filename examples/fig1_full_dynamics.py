@@ -12,10 +12,10 @@ Not the paper's Fig. 1 domain: L = 100 with symmetry at z = 0 and no slip at z =
 boundary) is available for the slender model only (examples/fig1_final_profiles.py); the full
 model runs periodic cells (docs/axisymmetric-dynamics.md).
 
-Run time (2 cores, measured): 3.7 s (alpha = 10), 19 s (alpha = 50), 51 s (alpha = 100), about
-4 min (alpha = 500: 181 steps, final grid (8, 120), 12 map rebuilds; r_min 0.1031533, r_max
-2.1898024, within 3.2e-9 of ``periodic_state``, whose own solve takes another minute), with final
-radii within 2e-8 of the equilibrium; ``--quick`` (alpha = 10, steady_tol 1e-5, about 4 s)
+Run time (2 cores, measured 2026-12-17 with another job running): 4.0 s (alpha = 10), 20 s
+(alpha = 50), 48 s (alpha = 100), 191 s (alpha = 500: 181 steps, final grid (8, 120), 12 map
+rebuilds; r_min 0.1031533, r_max 2.1898024, within 3.2e-9 of ``periodic_state``, whose own solve
+takes about another minute), with final radii within 2e-8 of the equilibrium; ``--quick`` (alpha = 10, steady_tol 1e-5, about 4 s)
 is what the tests use.
 
 Usage:  python examples/fig1_full_dynamics.py [out.png] [--quick]
