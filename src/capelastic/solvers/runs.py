@@ -1,16 +1,20 @@
 """What every time-stepping driver shares (slender and full axisymmetric): opening the evolution
-file (refuse, create or continue it), the progress bar, the snapshot clock."""
+file (refuse, create or continue it), the progress bar, the snapshot clock, and the bookkeeping of
+the driver loop (:class:`RunLog`: rows and snapshots of this call, what is not yet in the file,
+the checkpoint cadence, the wall clock)."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import sys
+import time
 from pathlib import Path
 
 from ..results.checkpoint import EvolutionFile
 
-__all__ = ["open_output", "progress_bar", "next_snapshot_time", "want_progress"]
+__all__ = ["open_output", "progress_bar", "next_snapshot_time", "want_progress", "RunLog"]
 
 
 def want_progress(progress) -> bool:
@@ -57,3 +61,96 @@ def next_snapshot_time(next_snap: float, t: float, snapshot_dt: float) -> float:
     """The first snapshot time after t on the grid next_snap + k dt (closed form: no loop over a
     tiny snapshot_dt)."""
     return next_snap + max(1, math.floor((t - next_snap) / float(snapshot_dt)) + 1) * float(snapshot_dt)
+
+
+class RunLog:
+    """The bookkeeping of a driver loop, the same for every model.
+
+    It holds the diagnostics rows and snapshots of this call (``rows``, ``snaps``) and the part not
+    yet written to the evolution file (``pending``, ``snaps_buf``), counts the steps since the last
+    checkpoint, moves the progress bar and watches the wall clock.  The model-specific parts -- the
+    step itself, what a status means, what a checkpoint holds -- stay in the driver.
+
+    Parameters
+    ----------
+    ef : EvolutionFile or None
+    bar : tqdm bar or None
+    checkpoint_every : int
+        Accepted steps between checkpoints.
+    wall_time : float or None
+        Seconds after ``t0_wall`` at which :meth:`out_of_time` says stop.
+    t0_wall : float
+        ``time.perf_counter()`` at the start of the call.
+    """
+
+    def __init__(self, ef, bar, checkpoint_every: int, wall_time, t0_wall: float):
+        self.ef, self.bar = ef, bar
+        self.checkpoint_every, self.wall_time, self.t0_wall = int(checkpoint_every), wall_time, float(t0_wall)
+        self.rows: list = []
+        self.pending: list = []
+        self.snaps: list = []
+        self.snaps_buf: list = []
+        self.since_ckpt = 0
+
+    def start(self, row, snap) -> None:
+        """The initial state of a new run: its diagnostics row and snapshot (not a step)."""
+        self.rows.append(row)
+        self.pending.append(row)
+        self.snapshot(snap)
+
+    def steps_left(self, left: int) -> int:
+        """At most ``left`` steps, and no further than the next checkpoint."""
+        return min(int(left), self.checkpoint_every - self.since_ckpt)
+
+    def chunk(self, buf, m: int, t_before: float, t: float, t_end: float) -> None:
+        """Record the ``m`` diagnostics rows a chunk of steps wrote into ``buf`` (from t_before to t)."""
+        if m:
+            self.rows.append(buf[:m].copy())
+            self.pending.append(self.rows[-1])
+            self.since_ckpt += m
+        if self.bar is not None:
+            self.bar.update(min(t, t_end if math.isfinite(t_end) else t) - t_before)
+
+    def snapshot(self, snap) -> None:
+        self.snaps.append(snap)
+        self.snaps_buf.append(snap)
+
+    def flush(self) -> None:
+        """Append what is pending to the file (the first half of every checkpoint)."""
+        self.ef.append(self.pending, self.snaps_buf)
+
+    def checkpoint_if_due(self, checkpoint) -> None:
+        """Call ``checkpoint()`` (which flushes and writes the state) when due; forget what it wrote."""
+        if self.since_ckpt >= self.checkpoint_every:
+            if self.ef is not None:
+                checkpoint()
+            self.pending, self.snaps_buf = [], []
+            self.since_ckpt = 0
+
+    def out_of_time(self) -> bool:
+        return self.wall_time is not None and time.perf_counter() - self.t0_wall > float(self.wall_time)
+
+    def final_snapshot(self, t: float, make) -> None:
+        """A snapshot of the final state unless the last one is already at ``t``."""
+        if not self.snaps or self.snaps[-1][0] != float(t):
+            self.snapshot(make())
+
+    def diagnostics(self, ncols: int):
+        """This call's diagnostics rows as one (rows, ncols) array."""
+        import numpy as np
+
+        return np.concatenate(self.rows, axis=0) if self.rows else np.zeros((0, ncols))
+
+    @contextlib.contextmanager
+    def running(self):
+        """The loop's context: on any error the file is closed (its last checkpoint stays
+        complete) and the error goes on; the progress bar is closed in any case."""
+        try:
+            yield self
+        except BaseException:
+            if self.ef is not None:
+                self.ef.close()
+            raise
+        finally:
+            if self.bar is not None:
+                self.bar.close()

@@ -37,7 +37,7 @@ from ...numerics.mechanics import ReducedNewton
 from ...results.axisymmetric_evolution import DIAG_NAMES, AxisymmetricEvolution
 from ...results.checkpoint import read_checkpoint
 from ...validation import check_integer, check_Oh, check_range
-from ..runs import next_snapshot_time, open_output, progress_bar
+from ..runs import RunLog, next_snapshot_time, open_output, progress_bar
 
 __all__ = ["evolve", "BOUNDARIES", "Run"]
 
@@ -471,32 +471,25 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                             "Z_out": (np.linspace(0.0, L / 2, N_ZM_OUT), "h0",
                                       "material axial coordinates of the field samples")},
                      fields=fields, diagnostics=_DIAG_SPEC, prior_diag=prior_diag, prior_snaps=prior_snaps)
-    rows: list = []
-    pending: list = []
-    snaps: list = []
-    snaps_buf: list = []
+    log = RunLog(ef, progress_bar(progress, t_end, f"evolve (full) alpha={model.alpha:g} Oh={Oh:g}"),
+                 checkpoint_every, wall_time, t0_wall)
     if restart is None:
-        rows.append(np.array([[0.0, 0.0, *run.dyn.diagnostics(yn), 0.0]]))
-        pending.append(rows[-1])
-        snaps.append(run.snapshot(0.0, yn))
-        snaps_buf.append(snaps[-1])
-    since_ckpt = 0
+        log.start(np.array([[0.0, 0.0, *run.dyn.diagnostics(yn), 0.0]]), run.snapshot(0.0, yn))
     steady_rebuilds = int(extra.get("steady_rebuilds", 0)) if restart is not None else 0
     w = np.zeros(1)
     iw = np.zeros(1, dtype=np.int64)
-    bar = progress_bar(progress, t_end, f"evolve (full) alpha={model.alpha:g} Oh={Oh:g}")
     reason = None
     dt_fixed = float(dt or 0.0)
     buf = np.zeros((max(remap_every, 1), len(DIAG_NAMES)))
     corr = np.zeros(1, dtype=np.int64)
 
     def checkpoint():
-        ef.append(pending, snaps_buf)
+        log.flush()
         _write_checkpoint(ef, _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo),
                           {**settings, "next_snapshot": next_snap, "remaps": json.dumps(remaps),
                            "steady_rebuilds": steady_rebuilds})
 
-    try:
+    with log.running():
         while True:
             left = remap_every - int(iinfo[1]) % remap_every
             if max_steps is not None:
@@ -504,19 +497,13 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                 if left <= 0:
                     reason = "max_steps"
                     break
-            left = min(left, checkpoint_every - since_ckpt)
             t_before = tinfo[0]
             dyn = run.dyn
             corr = np.zeros(dyn.n, dtype=np.int64) if corr.shape[0] != dyn.n else corr
             status, m = bdf2.advance(*run.callbacks(), w, iw, dyn.mass, dyn.steady_mask, dyn.error_mask, corr, yn,
-                                     ym1, yJ, tinfo, iinfo, t_end, next_snap, left, float(rtol), float(atol),
-                                     dt_fixed, float(steady_tol), float(newton_tol), buf)
-            if m:
-                rows.append(buf[:m].copy())
-                pending.append(rows[-1])
-                since_ckpt += m
-            if bar is not None:
-                bar.update(min(tinfo[0], t_end if math.isfinite(t_end) else tinfo[0]) - t_before)
+                                     ym1, yJ, tinfo, iinfo, t_end, next_snap, log.steps_left(left), float(rtol),
+                                     float(atol), dt_fixed, float(steady_tol), float(newton_tol), buf)
+            log.chunk(buf, m, t_before, tinfo[0], t_end)
             if status == -1:
                 d = dyn.diagnostics(yn)
                 raise ConvergenceError(
@@ -525,8 +512,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                     {"t": float(tinfo[0]), "dt": float(tinfo[2]), "steps": int(iinfo[1]), "rejected": int(iinfo[2]),
                      "r_min": float(d[5]), "grid": [run.n, run.N], "tails": run.tails(yn)})
             if status == 3:
-                snaps.append(run.snapshot(tinfo[0], yn))
-                snaps_buf.append(snaps[-1])
+                log.snapshot(run.snapshot(tinfo[0], yn))
                 next_snap = next_snapshot_time(next_snap, tinfo[0], snapshot_dt)
             if status in (1, 2) or (int(iinfo[1]) % remap_every == 0 and m):
                 # the final state too: a run never returns a state whose tail exceeds space_tol
@@ -545,24 +531,11 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                 if status in (1, 2):
                     reason = bdf2.STATUS[status]
                     break
-            if since_ckpt >= checkpoint_every:
-                if ef is not None:
-                    checkpoint()
-                pending, snaps_buf = [], []
-                since_ckpt = 0
-            if wall_time is not None and time.perf_counter() - t0_wall > float(wall_time):
+            log.checkpoint_if_due(checkpoint)
+            if log.out_of_time():
                 reason = "wall_time"
                 break
-    except BaseException:
-        if ef is not None:
-            ef.close()
-        raise
-    finally:
-        if bar is not None:
-            bar.close()
-    if not snaps or snaps[-1][0] != float(tinfo[0]):
-        snaps.append(run.snapshot(tinfo[0], yn))
-        snaps_buf.append(snaps[-1])
+    log.final_snapshot(tinfo[0], lambda: run.snapshot(tinfo[0], yn))
     tails = run.tails(yn)
     est = float(tails["axial"])
     stats = {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
@@ -575,9 +548,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         ef.f.attrs["remaps"] = json.dumps(remaps)
         ef.f.attrs["error_estimate"] = est
         ef.close()
-    new_diag = np.concatenate(rows, axis=0) if rows else np.zeros((0, len(DIAG_NAMES)))
-    diag = np.concatenate([prior_diag, new_diag], axis=0)
-    st = list(prior_snaps) + list(snaps)
+    diag = np.concatenate([prior_diag, log.diagnostics(len(DIAG_NAMES))], axis=0)
+    st = list(prior_snaps) + list(log.snaps)
     col = {k: diag[:, i].copy() for i, k in enumerate(DIAG_NAMES)}
     return AxisymmetricEvolution(
         z_out=np.linspace(0.0, L / 2, N_Z_OUT), h=st[-1][1]["h"], R_out=R_OUT.copy(),

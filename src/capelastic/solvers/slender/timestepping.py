@@ -33,7 +33,7 @@ from ...models.slender_dynamics import BOUNDARIES, DIAGNOSTICS, SlenderDynamics
 from ...numerics import bdf2
 from ...results.checkpoint import read_checkpoint
 from ...validation import check_Oh
-from ..runs import next_snapshot_time, open_output, progress_bar
+from ..runs import RunLog, next_snapshot_time, open_output, progress_bar
 
 __all__ = ["evolve", "read_evolution", "BOUNDARIES"]
 
@@ -267,29 +267,22 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
                      fields=fields, diagnostics=_DIAG_SPEC, prior_diag=prior_diag, prior_snaps=prior_snaps)
     chunk = 256
     buf = np.zeros((chunk, len(_DIAG_NAMES)))
-    rows = []  # diagnostics of this call
-    pending = []  # ... not yet written to the file
-    snaps = []  # snapshots of this call
-    snaps_buf = []  # ... not yet written
+    log = RunLog(ef, progress_bar(progress, t_end, f"evolve alpha={model.alpha:g} Oh={Oh:g}"), checkpoint_every,
+                 wall_time, t0_wall)
     if restart is None:
-        rows.append(np.array([[0.0, 0.0, *disc.diagnostics(yn, Oh), 0.0]]))
-        pending.append(rows[-1])
-        snaps.append(_snap(disc, 0.0, yn))
-        snaps_buf.append(snaps[-1])
-    since_ckpt = 0
+        log.start(np.array([[0.0, 0.0, *disc.diagnostics(yn, Oh), 0.0]]), _snap(disc, 0.0, yn))
     total_limit = int(max_steps) if max_steps is not None else None
     dt_fixed = float(dt or 0.0)
     w, iw = disc.workspace(Oh)
     cb = disc.callbacks()
     emask = (disc.mass != 0.0).astype(np.int64)  # every differential component is in the error test
-    bar = progress_bar(progress, t_end, f"evolve alpha={model.alpha:g} Oh={Oh:g}")
     reason = None
 
     def checkpoint():
-        ef.append(pending, snaps_buf)
+        log.flush()
         _write_checkpoint(ef, yn, ym1, yJ, tinfo, iinfo, {**settings, "next_snapshot": next_snap})
 
-    try:
+    with log.running():
         while True:
             left = chunk
             if total_limit is not None:
@@ -297,17 +290,11 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
                 if left <= 0:
                     reason = "max_steps"
                     break
-            left = min(left, checkpoint_every - since_ckpt)
             t_before = tinfo[0]
             status, m = bdf2.advance_compiled(*cb, w, iw, disc.mass, disc.steady_mask, emask, disc.volume_mask, yn, ym1, yJ,
-                                              tinfo, iinfo, t_end, next_snap, left, float(rtol), float(atol),
-                                              dt_fixed, float(steady_tol), float(newton_tol), buf)
-            if m:
-                rows.append(buf[:m].copy())
-                pending.append(rows[-1])
-                since_ckpt += m
-            if bar is not None:
-                bar.update(min(tinfo[0], t_end if math.isfinite(t_end) else tinfo[0]) - t_before)
+                                              tinfo, iinfo, t_end, next_snap, log.steps_left(left), float(rtol),
+                                              float(atol), dt_fixed, float(steady_tol), float(newton_tol), buf)
+            log.chunk(buf, m, t_before, tinfo[0], t_end)
             if status == -1:
                 raise ConvergenceError(
                     f"time stepping failed at t={tinfo[0]:.6g}: step size underflow (Newton/ error control); "
@@ -315,38 +302,24 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
                     {"t": float(tinfo[0]), "dt": float(tinfo[2]), "steps": int(iinfo[1]), "rejected": int(iinfo[2]),
                      "h_min": float(np.sqrt(max(yn[: disc.N].min(), 0.0)))})
             if status == 3:
-                snaps.append(_snap(disc, tinfo[0], yn))
-                snaps_buf.append(snaps[-1])
+                log.snapshot(_snap(disc, tinfo[0], yn))
                 next_snap = next_snapshot_time(next_snap, tinfo[0], snapshot_dt)
             if status in (1, 2):
                 reason = bdf2.STATUS[status]
                 break
-            if since_ckpt >= checkpoint_every:
-                if ef is not None:
-                    checkpoint()
-                pending, snaps_buf = [], []
-                since_ckpt = 0
-            if wall_time is not None and time.perf_counter() - t0_wall > float(wall_time):
+            log.checkpoint_if_due(checkpoint)
+            if log.out_of_time():
                 reason = "wall_time"
                 break
-    except BaseException:
-        if ef is not None:
-            ef.close()
-        raise
-    finally:
-        if bar is not None:
-            bar.close()
-    if not snaps or snaps[-1][0] != float(tinfo[0]):
-        snaps.append(_snap(disc, tinfo[0], yn))
-        snaps_buf.append(snaps[-1])
-    new_diag = np.concatenate(rows, axis=0) if rows else np.zeros((0, len(_DIAG_NAMES)))
+    log.final_snapshot(tinfo[0], lambda: _snap(disc, tinfo[0], yn))
+    new_diag = log.diagnostics(len(_DIAG_NAMES))
     if ef is not None:
         checkpoint()
         ef.f.attrs["status"] = reason
         ef.close()
     # full history (including the part before a restart)
     all_diag = np.concatenate([prior_diag, new_diag], axis=0)
-    st = list(prior_snaps) + list(snaps)
+    st = list(prior_snaps) + list(log.snaps)
     return EvolutionResult.from_run(model, Oh, disc, yn, all_diag, st, reason,
                                     {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
                                      "factorisations": int(iinfo[4]),
