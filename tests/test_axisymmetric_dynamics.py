@@ -358,6 +358,19 @@ def test_a_map_that_cannot_be_built_falls_back_then_is_a_clear_error(nh10, monke
     with pytest.raises(ce.ConvergenceError, match="space_tol"):
         nh10.evolve(**kw)
 
+    def folds_at_the_nodes(cell, x, *, cluster=True):  # positive where _map_on looks, not at the nodes
+        amap = real(cell, x, cluster=cluster)
+
+        def nodes(grid):
+            raise ValueError("axial map: Z'(s) must be positive at the nodes (min -1)")
+
+        amap.nodes = nodes
+        return amap
+
+    monkeypatch.setattr(dynamics, "map_from_state", folds_at_the_nodes)
+    with pytest.raises(ce.ConvergenceError, match="not usable with N"):
+        nh10.evolve(**kw)
+
 
 def test_transient_converges_geometrically_in_N(nh10):
     """Order in the axial nodes: the state at t = 25 (neck forming, r_min 0.70), fixed map and fixed

@@ -229,6 +229,16 @@ def _map_on(run: Run, y, t, tails):
         {"t": float(t), "tails": tails, "n": run.n, "N": run.N, "errors": errors})
 
 
+def _run_on(run: Run, amap, N: int, t) -> Run:
+    """The run's discretisation on a rebuilt map; a map that folds at the nodes of this N (between
+    the points :func:`_map_on` checked) is a ConvergenceError, not a raw ValueError."""
+    try:
+        return Run(run.model, run.Oh, amap, run.n, N)
+    except ValueError as exc:
+        raise ConvergenceError(f"the rebuilt axial map is not usable with N = {N} at t={t:.6g} ({exc}); use a "
+                               "smaller space_tol", {"t": float(t), "N": int(N), "n": run.n}) from None
+
+
 def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = False, N_min: int = 16):
     """Rebuild the map on the current state (and raise N) while the axial tail exceeds space_tol.
     Returns the (possibly new) run and state, or (run, None) if nothing changed.
@@ -253,7 +263,7 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
                 f"{tails['axial']:.3g}) with N = N_max = {N_max}", {"t": float(t), "tails": tails, "N": N})
         N = min(_next_N(N), N_max)
     if not larger and _prev_N(N, N_min) < N:
-        low = Run(run.model, run.Oh, amap, run.n, _prev_N(N, N_min))
+        low = _run_on(run, amap, _prev_N(N, N_min), t)
         ylow = run.transfer_to(low, y)
         tl = low.tails(ylow)
         if tl["axial"] <= REMAP_MARGIN * space_tol:
@@ -261,7 +271,7 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
             remaps.append(rec)
             return low, ylow
     while True:
-        new = Run(run.model, run.Oh, amap, run.n, N)
+        new = _run_on(run, amap, N, t)
         ynew = run.transfer_to(new, y)
         tails = new.tails(ynew)
         # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a few
