@@ -393,3 +393,25 @@ def test_transient_converges_geometrically_in_N(nh10):
     slope = np.polyfit(Ns, np.log(errs), 1)[0]
     assert slope < -0.5, (slope, errs)  # at least a factor e^0.5 per node
     assert np.all(np.array(ests) >= errs), (ests, errs)
+
+
+def test_at_N_max_a_tail_within_space_tol_is_accepted(nh10, monkeypatch):
+    """Found by a parameter fuzz (alpha = 180, space_tol = 2e-4): at N = N_max a rebuilt map whose
+    tail is within space_tol but not within the rebuild margin (space_tol / 2) raised "tail 9.9e-5
+    above space_tol = 2e-4"; within space_tol is what was asked for, so the run goes on."""
+    from capelastic.solvers.axisymmetric import dynamics
+
+    run = dynamics.Run(nh10, 1.0, AxialMap.uniform(14.0), 6, 16)
+    y = run.dyn.perturbed_state(0.3, np.array([1.0]))
+    tol = 1e-6
+
+    def tails(self, y):
+        return {"axial": 2 * tol if (self is run or self.N < 24) else 0.7 * tol, "radial": 0.0}
+
+    monkeypatch.setattr(dynamics.Run, "tails", tails)
+    remaps = []
+    new, ynew = dynamics._adapt(run, y, tol, 24, 0.0, 0, remaps, N_min=16)
+    assert ynew is not None and new.N == 24 and remaps[-1]["to"] == [6, 24]
+    with pytest.raises(ce.ConvergenceError, match="above space_tol"):  # beyond space_tol at N_max: still an error
+        monkeypatch.setattr(dynamics.Run, "tails", lambda self, y: {"axial": 2 * tol, "radial": 0.0})
+        dynamics._adapt(run, y, tol, 24, 0.0, 0, [], N_min=16)

@@ -277,8 +277,8 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
         # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a few
         # steps later; and a state whose tail has run far above it cannot be rescued by
         # interpolation (its truncation error moves with it), hence checks at every step
-        if tails["axial"] <= REMAP_MARGIN * space_tol or (N == run.N and tails["axial"] <= space_tol):
-            break
+        if tails["axial"] <= REMAP_MARGIN * space_tol or (N in (run.N, N_max) and tails["axial"] <= space_tol):
+            break  # at N_max the margin is waived: within space_tol is what was asked for
         if N >= N_max:
             raise ConvergenceError(
                 f"the grid cannot follow the thread at t={t:.6g}: axial spectral tail {tails['axial']:.3g} above "
