@@ -415,3 +415,34 @@ def test_at_N_max_a_tail_within_space_tol_is_accepted(nh10, monkeypatch):
     with pytest.raises(ce.ConvergenceError, match="above space_tol"):  # beyond space_tol at N_max: still an error
         monkeypatch.setattr(dynamics.Run, "tails", lambda self, y: {"axial": 2 * tol, "radial": 0.0})
         dynamics._adapt(run, y, tol, 24, 0.0, 0, [], N_min=16)
+
+
+def test_a_transfer_that_leaves_the_domain_tries_a_finer_grid(nh10, monkeypatch):
+    """Found by a parameter fuzz (Gent Jm = 10, alpha = 815): the interpolant of the state on the
+    coarser grid of a rebuild overshot the locking stretch and the AdmissibilityError ended the run.
+    A transfer that leaves the material's domain is now skipped (the coarser grid) or followed by a
+    finer one; only at N_max is it a ConvergenceError."""
+    from capelastic.solvers.axisymmetric import dynamics
+
+    run = dynamics.Run(nh10, 1.0, AxialMap.uniform(14.0), 6, 32)
+    y = run.dyn.perturbed_state(0.3, np.array([1.0]))
+    tol = 1e-6
+    real = dynamics.Run.transfer_to
+    monkeypatch.setattr(dynamics.Run, "tails",
+                        lambda self, y: {"axial": 2 * tol if self is run else 0.1 * tol, "radial": 0.0})
+
+    def coarse_fails(self, other, y):
+        if other.N < 40:
+            raise ce.AdmissibilityError("deformation outside the material's domain")
+        return real(self, other, y)
+
+    monkeypatch.setattr(dynamics.Run, "transfer_to", coarse_fails)
+    new, ynew = dynamics._adapt(run, y, tol, 64, 0.0, 0, [], N_min=16)
+    assert new.N == 40 and np.all(np.isfinite(ynew))  # 24 (one notch fewer) and 32 skipped
+
+    def always_fails(self, other, y):
+        raise ce.AdmissibilityError("deformation outside the material's domain")
+
+    monkeypatch.setattr(dynamics.Run, "transfer_to", always_fails)
+    with pytest.raises(ce.ConvergenceError, match="cannot be transferred"):
+        dynamics._adapt(run, y, tol, 64, 0.0, 0, [], N_min=16)

@@ -27,7 +27,7 @@ import time
 
 import numpy as np
 
-from ...errors import CheckpointError, ConvergenceError
+from ...errors import AdmissibilityError, CheckpointError, ConvergenceError
 from ...models.axisymmetric_cell import AxisymmetricCell
 from ...models.axisymmetric_dynamics import AxisymmetricDynamics
 from ...models.axisymmetric_fields import FieldEvaluator, map_from_state, resolution_tails, transfer
@@ -229,6 +229,16 @@ def _map_on(run: Run, y, t, tails):
         {"t": float(t), "tails": tails, "n": run.n, "N": run.N, "errors": errors})
 
 
+def _transferred(run: Run, new: Run, y):
+    """``run.transfer_to(new, y)``, or None where the interpolated state leaves the material's
+    domain (measured: Gent Jm = 10 at alpha = 815 beyond locking on the coarser grid of a rebuild:
+    the overshoot of the interpolant between the old nodes) or its projection onto J = 1 fails."""
+    try:
+        return run.transfer_to(new, y)
+    except (AdmissibilityError, ConvergenceError, FloatingPointError):
+        return None
+
+
 def _run_on(run: Run, amap, N: int, t) -> Run:
     """The run's discretisation on a rebuilt map; a map that folds at the nodes of this N (between
     the points :func:`_map_on` checked) is a ConvergenceError, not a raw ValueError."""
@@ -264,15 +274,23 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
         N = min(_next_N(N), N_max)
     if not larger and _prev_N(N, N_min) < N:
         low = _run_on(run, amap, _prev_N(N, N_min), t)
-        ylow = run.transfer_to(low, y)
-        tl = low.tails(ylow)
-        if tl["axial"] <= REMAP_MARGIN * space_tol:
+        ylow = _transferred(run, low, y)
+        tl = low.tails(ylow) if ylow is not None else None
+        if tl is not None and tl["axial"] <= REMAP_MARGIN * space_tol:
             rec.update({"to": [low.n, low.N], "tails_after": tl})
             remaps.append(rec)
             return low, ylow
     while True:
         new = _run_on(run, amap, N, t)
-        ynew = run.transfer_to(new, y)
+        ynew = _transferred(run, new, y)
+        if ynew is None:  # the interpolant left the material's domain on this grid: a finer one
+            if N >= N_max:
+                raise ConvergenceError(
+                    f"the state at t={t:.6g} cannot be transferred to the rebuilt map: its interpolant leaves the "
+                    f"material's domain up to N = N_max = {N_max} (a thread at its locking stretch?)",
+                    {"t": float(t), "n": run.n, "N": N})
+            N = min(_next_N(N), N_max)
+            continue
         tails = new.tails(ynew)
         # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a few
         # steps later; and a state whose tail has run far above it cannot be rescued by
