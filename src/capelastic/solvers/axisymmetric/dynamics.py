@@ -300,7 +300,7 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
         if N >= N_max:
             raise ConvergenceError(
                 f"the grid cannot follow the thread at t={t:.6g}: axial spectral tail {tails['axial']:.3g} above "
-                f"space_tol={space_tol:.3g} on the rebuilt map with N = N_max = {N_max}",
+                f"space_tol={space_tol:.3g} on the rebuilt map with N = N_max = {N_max} (raise N_max or space_tol)",
                 {"t": float(t), "tails": tails, "n": run.n, "N": N})
         N = min(_next_N(N), N_max)
     rec.update({"to": [new.n, new.N], "tails_after": tails})
