@@ -446,3 +446,18 @@ def test_a_transfer_that_leaves_the_domain_tries_a_finer_grid(nh10, monkeypatch)
     monkeypatch.setattr(dynamics.Run, "transfer_to", always_fails)
     with pytest.raises(ce.ConvergenceError, match="cannot be transferred"):
         dynamics._adapt(run, y, tol, 64, 0.0, 0, [], N_min=16)
+
+
+def test_the_unperturbed_cylinder_stays_and_is_resolved(nh10):
+    """Found by a fuzz: amplitude = 0 (w is rounding noise, its relative tail O(1)) drove the map
+    rebuilds to N_max and a ConvergenceError.  The cylinder is an exact discrete equilibrium: the
+    run is steady at once, with no rebuild, radius 1 to rounding."""
+    r = nh10.evolve(Oh=1.0, length=20.0, n=6, N=32, amplitude=0.0, t_end=50.0, progress=False)
+    assert r.status == "steady" and not r.remaps and r.error_estimate <= r.tolerance
+    assert abs(r.final_r_min - 1) < 1e-14 and abs(r.final_r_max - 1) < 1e-14
+
+
+def test_an_initial_state_beyond_locking_names_the_amplitude():
+    m = ce.AxisymmetricModel(ce.Gent(Jm=10.0), 10.151)
+    with pytest.raises(ce.AdmissibilityError, match="amplitude=0.9"):
+        m.evolve(Oh=50.0, length=0.5, n=8, N=18, amplitude=0.9, mode=1, t_end=1.0, progress=False)

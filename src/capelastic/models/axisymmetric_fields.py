@@ -191,16 +191,21 @@ def resolution_tails(cell, x) -> dict:
     coefficients in t of b and w, relative to the largest) and ``axial`` (the largest cosine/sine
     coefficient of b and w in the top third of the modes, relative).  The solver refines the
     direction whose tail exceeds the error target (measured: at alpha >= 50 with N = "auto" the
-    T and K spreads are limited by n)."""
+    T and K spreads are limited by n).
+
+    ``w = z - Z`` is relative to at least ``1e-8 L``: on a cylinder (or a perturbation of 1e-10) w
+    is rounding noise, and noise over noise is a tail of O(1) -- found by a fuzz: ``amplitude=0``
+    drove the map rebuilds to N_max and a ConvergenceError.  (b holds its mean, ~1/2.)"""
     from numpy.polynomial import legendre as Lg
 
     f = cell.unpack(x)
     rad = ax = 0.0
+    floor = {"b": 0.0, "w": 1e-8 * cell.L}
     for key, nodes in (("b", cell.radial.t_b), ("w", cell.radial.t_z)):
         c = np.linalg.solve(Lg.legvander(2 * nodes - 1, len(nodes) - 1), f[key])
-        rad = max(rad, float(np.max(np.abs(c[-2:])) / np.max(np.abs(c))))
+        rad = max(rad, float(np.max(np.abs(c[-2:])) / max(np.max(np.abs(c)), floor[key])))
         a = np.abs(cell.grid.cos_coefficients(f[key].T).T if key == "b" else cell.grid.sin_coefficients(f[key].T).T)
-        ax = max(ax, float(np.max(a[:, 2 * a.shape[1] // 3:]) / np.max(a)))
+        ax = max(ax, float(np.max(a[:, 2 * a.shape[1] // 3:]) / max(np.max(a), floor[key])))
     return {"radial": rad, "axial": ax}
 
 

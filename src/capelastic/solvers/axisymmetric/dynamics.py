@@ -191,7 +191,12 @@ def _initial_state(run: Run, amplitude, mode, seed):
         coef = rng.standard_normal(kmax) / np.arange(1, kmax + 1)
         coef /= max(np.max(np.abs(np.cos(np.outer(np.linspace(0, np.pi, 1001), np.arange(1, kmax + 1))) @ coef)),
                     1e-300)
-    return run.dyn.perturbed_state(a, coef)
+    y = run.dyn.perturbed_state(a, coef)
+    try:
+        run.dyn.diagnostics(y)
+    except AdmissibilityError as exc:  # e.g. a large amplitude beyond a Gent law's locking stretch
+        raise AdmissibilityError(f"amplitude={a!r}: the initial state leaves the material's domain ({exc})") from None
+    return y
 
 
 def _next_N(N: int) -> int:
