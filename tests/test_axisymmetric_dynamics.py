@@ -181,7 +181,9 @@ def test_gent_runs_and_keeps_the_invariants():
 
 
 # --------------------------------------------------------------------------- files and restarts
-_RESTART_KW = dict(Oh=1.0, length=14.0, n=6, N=16, amplitude=0.3, mode=1, t_end=6.0, space_tol=1e-9,
+# amplitude 0.25: resolved to space_tol on the starting grid (N = 16), so that the run rebuilds its map
+# later (at step 10: 16 -> 24) rather than starting on a finer one
+_RESTART_KW = dict(Oh=1.0, length=14.0, n=6, N=16, amplitude=0.25, mode=1, t_end=6.0, space_tol=1e-9,
                    remap_every=5, checkpoint_every=15)
 
 
@@ -329,7 +331,9 @@ def test_damaged_evolution_files_are_refused(nh10, tmp_path):
 def test_a_map_that_cannot_be_built_falls_back_then_is_a_clear_error(nh10, monkeypatch):
     """A rebuilt map whose series folds (seen with space_tol = 1e-3 at alpha = 50: a raw
     ValueError from MonotoneSeries, then Z'(s) = -77 at the nodes) is retried without the cluster
-    bump; if that folds too the run stops with a ConvergenceError naming space_tol."""
+    bump; if that folds too, or folds at the nodes of the new N, the current map is kept and N
+    raised; where that is not possible (N = N_max) the run stops with a ConvergenceError naming
+    space_tol."""
     from capelastic.models import axisymmetric_fields as fields
     from capelastic.solvers.axisymmetric import dynamics
 
@@ -355,8 +359,11 @@ def test_a_map_that_cannot_be_built_falls_back_then_is_a_clear_error(nh10, monke
         return amap
 
     monkeypatch.setattr(dynamics, "map_from_state", folding)
-    with pytest.raises(ce.ConvergenceError, match="space_tol"):
-        nh10.evolve(**kw)
+    run = nh10.evolve(**kw)
+    assert run.remaps and all(rec["map_kept"] and rec["cluster"] is None for rec in run.remaps)
+    assert run.error_estimate <= run.tolerance and run.stats["final_grid"][1] > kw["N"]
+    with pytest.raises(ce.ConvergenceError, match="no monotone axial map.*space_tol"):
+        nh10.evolve(**dict(kw, N_max=kw["N"]))
 
     def folds_at_the_nodes(cell, x, *, cluster=True):  # positive where _map_on looks, not at the nodes
         amap = real(cell, x, cluster=cluster)
@@ -368,8 +375,10 @@ def test_a_map_that_cannot_be_built_falls_back_then_is_a_clear_error(nh10, monke
         return amap
 
     monkeypatch.setattr(dynamics, "map_from_state", folds_at_the_nodes)
+    run = nh10.evolve(**kw)
+    assert run.remaps and all(rec["map_kept"] for rec in run.remaps) and run.error_estimate <= run.tolerance
     with pytest.raises(ce.ConvergenceError, match="not usable with N"):
-        nh10.evolve(**kw)
+        nh10.evolve(**dict(kw, N_max=kw["N"]))
 
 
 def test_transient_converges_geometrically_in_N(nh10):

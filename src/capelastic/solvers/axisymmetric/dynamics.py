@@ -178,9 +178,31 @@ def _snapshot_fields():
             "p": ((len(R_OUT), N_ZM_OUT), "mu", "pressure at the material points")}
 
 
-def _initial_state(run: Run, amplitude, mode, seed):
+def _initial_run(model, Oh, L, n, N, amplitude, mode, seed, space_tol, N_max):
+    """The first discretisation and state: the perturbation (fixed by the N asked for) on a uniform
+    map whose N is raised until the state's axial tail is within REMAP_MARGIN space_tol.
+
+    A state that starts unresolved cannot be rescued by later rebuilds (its truncation error moves
+    with every transfer) -- found by a fuzz: amplitude 0.9 on L = 2 at N = 16 starts with a tail of
+    9e-3 (N = 64 gives 3e-9), and the run ended 'cannot follow the thread' at N_max."""
+    a, coef = _perturbation(N, amplitude, mode, seed)
+    while True:
+        run = Run(model, Oh, AxialMap.uniform(L), n, N)
+        y = _initial_state(run, a, coef)
+        tail = run.tails(y)["axial"]
+        if tail <= REMAP_MARGIN * space_tol:
+            return run, y
+        if N >= N_max:
+            raise ConvergenceError(
+                f"the initial state (amplitude={a!r}, mode={mode!r}) is not resolved to space_tol={space_tol:.3g} "
+                f"on a uniform grid of N = N_max = {N_max} (axial tail {tail:.3g}): raise N_max or lower amplitude",
+                {"N": N, "tail": tail})
+        N = min(_next_N(N), N_max)
+
+
+def _perturbation(N, amplitude, mode, seed):
+    """(amplitude, coefficients of p(Z) in cos(2 pi k Z / L), k >= 1) of the initial state."""
     a = check_range("amplitude", amplitude, 0.0, 1.0, lo_open=False)
-    N = run.N
     if mode is not None:
         k = check_integer("mode", mode, 1, "perturbation mode", max(1, N // 4))
         coef = np.zeros(k)
@@ -191,6 +213,10 @@ def _initial_state(run: Run, amplitude, mode, seed):
         coef = rng.standard_normal(kmax) / np.arange(1, kmax + 1)
         coef /= max(np.max(np.abs(np.cos(np.outer(np.linspace(0, np.pi, 1001), np.arange(1, kmax + 1))) @ coef)),
                     1e-300)
+    return a, coef
+
+
+def _initial_state(run: Run, a, coef):
     y = run.dyn.perturbed_state(a, coef)
     try:
         run.dyn.diagnostics(y)
@@ -213,8 +239,9 @@ def _map_on(run: Run, y, t, tails):
     A surface that is itself poorly resolved (space_tol loose, the neck forming) can give a map
     whose Chebyshev series is not increasing (measured: alpha = 50, n = 8, space_tol = 1e-3 at
     t ~ 2e3); the bump's steep flanks are then dropped (the plain monitor is smoother), and if that
-    fails too the run stops with a ConvergenceError rather than a map that folds.  The metric is
-    checked on 4097 points, more than any grid the run may use (N_max <= 2048)."""
+    fails too, (None, the errors): the caller keeps the current map and raises N -- never a map
+    that folds.  The metric is checked on 4097 points, more than any grid the run may use
+    (N_max <= 2048)."""
     x = run.dyn.x_of(y)
     errors = []
     s_check = np.linspace(0.0, np.pi, 4097)
@@ -228,10 +255,7 @@ def _map_on(run: Run, y, t, tails):
         if np.all(dz > 0) and np.all(np.isfinite(dz)):
             return amap, cluster
         errors.append(f"the map folds: min Z'(s) = {np.min(dz):.3g}")
-    raise ConvergenceError(
-        f"no monotone axial map can be built on the current surface at t={t:.6g} (axial tail {tails['axial']:.3g}): "
-        f"{errors[-1]}; the state is not resolved well enough to follow -- use a smaller space_tol",
-        {"t": float(t), "tails": tails, "n": run.n, "N": run.N, "errors": errors})
+    return None, errors
 
 
 def _transferred(run: Run, new: Run, y):
@@ -242,16 +266,6 @@ def _transferred(run: Run, new: Run, y):
         return run.transfer_to(new, y)
     except (AdmissibilityError, ConvergenceError, FloatingPointError):
         return None
-
-
-def _run_on(run: Run, amap, N: int, t) -> Run:
-    """The run's discretisation on a rebuilt map; a map that folds at the nodes of this N (between
-    the points :func:`_map_on` checked) is a ConvergenceError, not a raw ValueError."""
-    try:
-        return Run(run.model, run.Oh, amap, run.n, N)
-    except ValueError as exc:
-        raise ConvergenceError(f"the rebuilt axial map is not usable with N = {N} at t={t:.6g} ({exc}); use a "
-                               "smaller space_tol", {"t": float(t), "N": int(N), "n": run.n}) from None
 
 
 def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = False, N_min: int = 16):
@@ -269,46 +283,71 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
     if tails["axial"] <= space_tol:
         return run, None
     rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "tails_before": tails}
-    amap, rec["cluster"] = _map_on(run, y, t, tails)
+    amap, how = _map_on(run, y, t, tails)
+    rec["cluster"] = how if amap is not None else None
     N = run.N
+    if amap is None:  # no map can be built on this surface: refine the current one
+        rec["map_errors"] = how
+        if N >= N_max:
+            raise ConvergenceError(
+                f"no monotone axial map can be built on the current surface at t={t:.6g} (axial tail "
+                f"{tails['axial']:.3g}): {how[-1]}; and N = N_max = {N_max} on the current map does not resolve "
+                f"the state -- use a smaller space_tol or a larger N_max", {"t": float(t), "tails": tails, "n": run.n,
+                                                                            "N": N, "errors": how})
+        larger = True
     if larger:
         if N >= N_max:
             raise ConvergenceError(
                 f"the steady state at t={t:.6g} is not resolved to space_tol={space_tol:.3g} (axial tail "
                 f"{tails['axial']:.3g}) with N = N_max = {N_max}", {"t": float(t), "tails": tails, "N": N})
         N = min(_next_N(N), N_max)
-    if not larger and _prev_N(N, N_min) < N:
-        low = _run_on(run, amap, _prev_N(N, N_min), t)
-        ylow = _transferred(run, low, y)
+    if amap is not None and not larger and _prev_N(N, N_min) < N:
+        try:
+            low = Run(run.model, run.Oh, amap, run.n, _prev_N(N, N_min))
+        except ValueError:  # folds at the nodes of the coarser grid
+            low = None
+        ylow = _transferred(run, low, y) if low is not None else None
         tl = low.tails(ylow) if ylow is not None else None
         if tl is not None and tl["axial"] <= REMAP_MARGIN * space_tol:
             rec.update({"to": [low.n, low.N], "tails_after": tl})
             remaps.append(rec)
             return low, ylow
     while True:
-        new = _run_on(run, amap, N, t)
-        ynew = _transferred(run, new, y)
-        if ynew is None:  # the interpolant left the material's domain on this grid: a finer one
-            if N >= N_max:
-                raise ConvergenceError(
-                    f"the state at t={t:.6g} cannot be transferred to the rebuilt map: its interpolant leaves the "
-                    f"material's domain up to N = N_max = {N_max} (a thread at its locking stretch?)",
-                    {"t": float(t), "n": run.n, "N": N})
-            N = min(_next_N(N), N_max)
-            continue
-        tails = new.tails(ynew)
-        # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a few
-        # steps later; and a state whose tail has run far above it cannot be rescued by
-        # interpolation (its truncation error moves with it), hence checks at every step
-        if tails["axial"] <= REMAP_MARGIN * space_tol or (N in (run.N, N_max) and tails["axial"] <= space_tol):
-            break  # at N_max the margin is waived: within space_tol is what was asked for
+        # the rebuilt map, and at a raised N also the current one: the map is built in slender
+        # kinematics (dZ = h^2 dz), which can misplace the nodes of a short, steep cell (found by
+        # a fuzz: amplitude 0.9 on L = 2, where the rebuilt map left a tail of 2.5e-3 at N = 256
+        # and the uniform one 4e-16) -- whichever resolves the state better is kept
+        best, why = None, []
+        for mp in [m for m in ((amap,) if N == run.N else (amap, run.cell.map)) if m is not None]:
+            try:
+                cand = Run(run.model, run.Oh, mp, run.n, N)
+            except ValueError as exc:  # a map that folds at the nodes of this N
+                why.append(f"the rebuilt map is not usable with N = {N} ({exc})")
+                continue
+            ycand = _transferred(run, cand, y)
+            if ycand is None:
+                why.append("the state cannot be transferred: its interpolant leaves the material's domain (a thread "
+                           "at its locking stretch?)")
+                continue
+            tc = cand.tails(ycand)
+            if best is None or tc["axial"] < best[2]["axial"]:
+                best = (cand, ycand, tc)
+        if best is not None:
+            new, ynew, tails = best
+            # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a
+            # few steps later; and a state whose tail has run far above it cannot be rescued by
+            # interpolation (its truncation error moves with it), hence checks at every step
+            if tails["axial"] <= REMAP_MARGIN * space_tol or (N in (run.N, N_max) and tails["axial"] <= space_tol):
+                break  # at N_max the margin is waived: within space_tol is what was asked for
         if N >= N_max:
+            what = (f"axial spectral tail {tails['axial']:.3g} above space_tol={space_tol:.3g}" if best is not None
+                    else "; ".join(why))
             raise ConvergenceError(
-                f"the grid cannot follow the thread at t={t:.6g}: axial spectral tail {tails['axial']:.3g} above "
-                f"space_tol={space_tol:.3g} on the rebuilt map with N = N_max = {N_max} (raise N_max or space_tol)",
-                {"t": float(t), "tails": tails, "n": run.n, "N": N})
+                f"the grid cannot follow the thread at t={t:.6g}: {what}, with N = N_max = {N_max} (raise N_max or "
+                f"space_tol)", {"t": float(t), "tails": tails if best is not None else None, "n": run.n, "N": N,
+                                "why": why})
         N = min(_next_N(N), N_max)
-    rec.update({"to": [new.n, new.N], "tails_after": tails})
+    rec.update({"to": [new.n, new.N], "tails_after": tails, "map_kept": new.cell.map is run.cell.map})
     remaps.append(rec)
     return new, ynew
 
@@ -488,8 +527,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         remaps = json.loads(extra.get("remaps", "[]"))
         next_snap = float(extra.get("next_snapshot", np.inf))
     else:
-        run = Run(model, Oh, AxialMap.uniform(L), n, N)
-        yn = _initial_state(run, amplitude, mode, seed)
+        run, yn = _initial_run(model, Oh, L, n, N, amplitude, mode, seed, float(space_tol), N_max)
         ym1, yJ = yn.copy(), yn.copy()
         tinfo = np.array([0.0, 0.0, float(dt0) if dt is None else float(dt), 0.0])
         iinfo = np.zeros(5, dtype=np.int64)
