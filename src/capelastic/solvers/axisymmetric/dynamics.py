@@ -312,26 +312,25 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
             rec.update({"to": [low.n, low.N], "tails_after": tl})
             remaps.append(rec)
             return low, ylow
+    def attempt(mp, N, why):
+        try:
+            cand = Run(run.model, run.Oh, mp, run.n, N)
+        except ValueError as exc:  # a map that folds at the nodes of this N
+            why.append(f"the rebuilt map is not usable with N = {N} ({exc})")
+            return None
+        ycand = _transferred(run, cand, y)
+        if ycand is None:
+            why.append("the state cannot be transferred: its interpolant leaves the material's domain (a thread at "
+                       "its locking stretch?)")
+            return None
+        return cand, ycand, cand.tails(ycand)
+
     while True:
-        # the rebuilt map, and at a raised N also the current one: the map is built in slender
-        # kinematics (dZ = h^2 dz), which can misplace the nodes of a short, steep cell (found by
-        # a fuzz: amplitude 0.9 on L = 2, where the rebuilt map left a tail of 2.5e-3 at N = 256
-        # and the uniform one 4e-16) -- whichever resolves the state better is kept
-        best, why = None, []
-        for mp in [m for m in ((amap,) if N == run.N else (amap, run.cell.map)) if m is not None]:
-            try:
-                cand = Run(run.model, run.Oh, mp, run.n, N)
-            except ValueError as exc:  # a map that folds at the nodes of this N
-                why.append(f"the rebuilt map is not usable with N = {N} ({exc})")
-                continue
-            ycand = _transferred(run, cand, y)
-            if ycand is None:
-                why.append("the state cannot be transferred: its interpolant leaves the material's domain (a thread "
-                           "at its locking stretch?)")
-                continue
-            tc = cand.tails(ycand)
-            if best is None or tc["axial"] < best[2]["axial"]:
-                best = (cand, ycand, tc)
+        why: list = []
+        # the rebuilt map (or, where none can be built on this surface, the current one at a raised N)
+        best = attempt(amap if amap is not None else run.cell.map, N, why)
+        if best is None and amap is not None and N != run.N:  # the rebuilt map unusable at this N
+            best = attempt(run.cell.map, N, why)
         if best is not None:
             new, ynew, tails = best
             # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a
@@ -340,11 +339,19 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
             if tails["axial"] <= REMAP_MARGIN * space_tol or (N in (run.N, N_max) and tails["axial"] <= space_tol):
                 break  # at N_max the margin is waived: within space_tol is what was asked for
         if N >= N_max:
-            what = (f"axial spectral tail {tails['axial']:.3g} above space_tol={space_tol:.3g}" if best is not None
+            # last resort, the current map at N_max: the rebuilt map is built in slender kinematics
+            # (dZ = h^2 dz), which can misplace the nodes of a short, steep cell (found by a fuzz:
+            # amplitude 0.9 on L = 2, a tail of 2.5e-3 at N = 256 on the rebuilt map, 4e-16 on the
+            # uniform one); only as a last resort, since a kept map does not follow the thread
+            cur = attempt(run.cell.map, N, why) if (amap is not None and N != run.N) else None
+            if cur is not None and cur[2]["axial"] <= space_tol:
+                new, ynew, tails = cur
+                break
+            what = (f"axial spectral tail {best[2]['axial']:.3g} above space_tol={space_tol:.3g}" if best is not None
                     else "; ".join(why))
             raise ConvergenceError(
                 f"the grid cannot follow the thread at t={t:.6g}: {what}, with N = N_max = {N_max} (raise N_max or "
-                f"space_tol)", {"t": float(t), "tails": tails if best is not None else None, "n": run.n, "N": N,
+                f"space_tol)", {"t": float(t), "tails": best[2] if best is not None else None, "n": run.n, "N": N,
                                 "why": why})
         N = min(_next_N(N), N_max)
     rec.update({"to": [new.n, new.N], "tails_after": tails, "map_kept": new.cell.map is run.cell.map})
