@@ -268,6 +268,23 @@ def _transferred(run: Run, new: Run, y):
         return None
 
 
+def _attempt(run: Run, amap, N: int, y, why: list):
+    """(run on ``amap`` with N nodes, the state transferred to it, its tails), or None -- with the
+    reason appended to ``why`` -- where the map folds at the nodes of this N or the transferred
+    state leaves the material's domain."""
+    try:
+        cand = Run(run.model, run.Oh, amap, run.n, N)
+    except ValueError as exc:  # a map that folds at the nodes of this N
+        why.append(f"the map is not usable with N = {N} ({exc})")
+        return None
+    ycand = _transferred(run, cand, y)
+    if ycand is None:
+        why.append(f"the state cannot be transferred to N = {N}: its interpolant leaves the material's domain "
+                   "(a thread at its locking stretch?)")
+        return None
+    return cand, ycand, cand.tails(ycand)
+
+
 def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = False, N_min: int = 16):
     """Rebuild the map on the current state (and raise N) while the axial tail exceeds space_tol.
     Returns the (possibly new) run and state, or (run, None) if nothing changed.
@@ -302,35 +319,18 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
                 f"{tails['axial']:.3g}) with N = N_max = {N_max}", {"t": float(t), "tails": tails, "N": N})
         N = min(_next_N(N), N_max)
     if amap is not None and not larger and _prev_N(N, N_min) < N:
-        try:
-            low = Run(run.model, run.Oh, amap, run.n, _prev_N(N, N_min))
-        except ValueError:  # folds at the nodes of the coarser grid
-            low = None
-        ylow = _transferred(run, low, y) if low is not None else None
-        tl = low.tails(ylow) if ylow is not None else None
-        if tl is not None and tl["axial"] <= REMAP_MARGIN * space_tol:
-            rec.update({"to": [low.n, low.N], "tails_after": tl})
+        low = _attempt(run, amap, _prev_N(N, N_min), y, [])
+        if low is not None and low[2]["axial"] <= REMAP_MARGIN * space_tol:
+            rec.update({"to": [low[0].n, low[0].N], "tails_after": low[2], "map_kept": False})
             remaps.append(rec)
-            return low, ylow
-    def attempt(mp, N, why):
-        try:
-            cand = Run(run.model, run.Oh, mp, run.n, N)
-        except ValueError as exc:  # a map that folds at the nodes of this N
-            why.append(f"the rebuilt map is not usable with N = {N} ({exc})")
-            return None
-        ycand = _transferred(run, cand, y)
-        if ycand is None:
-            why.append("the state cannot be transferred: its interpolant leaves the material's domain (a thread at "
-                       "its locking stretch?)")
-            return None
-        return cand, ycand, cand.tails(ycand)
+            return low[0], low[1]
 
     while True:
         why: list = []
         # the rebuilt map (or, where none can be built on this surface, the current one at a raised N)
-        best = attempt(amap if amap is not None else run.cell.map, N, why)
+        best = _attempt(run, amap if amap is not None else run.cell.map, N, y, why)
         if best is None and amap is not None and N != run.N:  # the rebuilt map unusable at this N
-            best = attempt(run.cell.map, N, why)
+            best = _attempt(run, run.cell.map, N, y, why)
         if best is not None:
             new, ynew, tails = best
             # margin: a rebuilt map that only just meets the tolerance would be rebuilt again a
@@ -343,7 +343,7 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
             # (dZ = h^2 dz), which can misplace the nodes of a short, steep cell (found by a fuzz:
             # amplitude 0.9 on L = 2, a tail of 2.5e-3 at N = 256 on the rebuilt map, 4e-16 on the
             # uniform one); only as a last resort, since a kept map does not follow the thread
-            cur = attempt(run.cell.map, N, why) if (amap is not None and N != run.N) else None
+            cur = _attempt(run, run.cell.map, N, y, why) if (amap is not None and N != run.N) else None
             if cur is not None and cur[2]["axial"] <= space_tol:
                 new, ynew, tails = cur
                 break
