@@ -18,9 +18,16 @@ Compared, in the same run:
   profile: 18 s for 4e-7, 88 s for 3e-8, uniform mesh 4e-3 off) was measured on another machine;
   DOLFINx is not installed here, so its numbers are quoted, not measured.
 
+One row runs the same cell on the Legendre-Gauss-Lobatto basis (``basis="lobatto"``, the basis
+that carries the paper's clamp) instead of the Fourier one: the price of the polynomial basis.
+
 Then the linear growth rate measured from a 1e-6 mode (q = 2 pi / L) against the eigenproblem
-(``m.growth_rate``; the issue quotes the exact 0.0993824).  Benchmarks are not tests: nothing is
-asserted.
+(``m.growth_rate``; the issue quotes the exact 0.0993824).
+
+Last, the paper's clamped domain (``boundary="paper"``, -L..L with L = 12, alpha = 10, Oh = 1, 5 %
+of mode 2, to t = 30 with a fixed step 0.1: a transient, the clamp loaded): the error of the final
+r_max against a fixed uniform-map run at N = 160, for the adaptive run (``space_tol``) and for fixed uniform maps.
+Benchmarks are not tests: nothing is asserted.
 """
 
 import math
@@ -57,7 +64,8 @@ def main(quick=False):
     m.evolve(Oh=OH, length=L, n=6, N=16, amplitude=0.01, mode=1, t_end=0.1)
     cases = [("capelastic", dict(n=8, N=32, space_tol=1e-4, rtol=1e-3)),
              ("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3)),
-             ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3))]
+             ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3)),
+             ("lobatto", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3, basis="lobatto"))]
     if not quick:
         cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4)),
                   ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL)),
@@ -100,6 +108,36 @@ def main(quick=False):
     exact = m.growth_rate(q, OH)
     print(f"\nlinear growth rate at q = {q:.6f}: measured {rate:.7f}, eigenproblem {exact:.7f} "
           f"(relative error {abs(rate - exact) / exact:.1e}; the quoted peer: 6e-4), {wall:.1f} s")
+    paper_domain(quick)
+
+
+def paper_domain(quick=False):
+    """The clamped domain of the paper's Fig. 1 set-up, a short transient (see the module docstring)."""
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    # a fixed step: the time error is then the same in every run and the differences are spatial
+    kw = dict(Oh=1.0, length=12.0, boundary="paper", n=8, amplitude=0.05, mode=2, t_end=30.0, steady_tol=0.0,
+              dt=0.1)
+    t0 = time.perf_counter()
+    ref = m.evolve(N=160, space_tol=1.0, **kw)
+    print(f"\npaper domain (-12..12, clamped), alpha = 10, to t = 30 (dt = 0.1): reference N = 160 (uniform map) "
+          f"r_max = {ref.final_r_max:.12f} ({time.perf_counter() - t0:.1f} s, tail {ref.error_estimate:.1e})")
+    print(f"{'method':12s} {'settings':26s} {'time s':>8s} {'error':>9s} {'final (n, N)':>12s} {'rebuilds':>8s} "
+          f"{'tail':>8s}")
+    cases = [("capelastic", dict(N=24, space_tol=1e-5)), ("capelastic", dict(N=24, space_tol=1e-6)),
+             ("uniform map", dict(N=64, space_tol=1.0)), ("uniform map", dict(N=96, space_tol=1.0))]
+    if not quick:
+        cases.insert(2, ("capelastic", dict(N=24, space_tol=1e-7)))
+    for name, c in cases:
+        t0 = time.perf_counter()
+        try:
+            r = m.evolve(N_max=384, **c, **kw)
+        except ce.CapelasticError as exc:
+            print(f"{name:12s} {str(c):26s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:80]}")
+            continue
+        wall = time.perf_counter() - t0
+        label = ", ".join(f"{k}={v:g}" for k, v in c.items())
+        print(f"{name:12s} {label:26s} {wall:8.1f} {abs(r.final_r_max - ref.final_r_max):9.2e} "
+              f"{str(tuple(r.stats['final_grid'])):>12s} {len(r.remaps):8d} {r.error_estimate:8.1e}")
 
 
 if __name__ == "__main__":

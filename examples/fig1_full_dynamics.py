@@ -8,9 +8,10 @@ axial map is rebuilt on the current surface as the thread forms.  Plotted like t
 stacked by alpha, three periods shown), with the final radii next to the full equilibrium of the
 same period (``periodic_state``) and the slender selected state.
 
-Not the paper's Fig. 1 domain: L = 100 with symmetry at z = 0 and no slip at z = L ("paper"
-boundary) is available for the slender model only (examples/fig1_final_profiles.py); the full
-model runs periodic cells (docs/axisymmetric-dynamics.md).
+Not the paper's Fig. 1 domain: L = 100 with symmetry at z = 0 and no slip at z = L. The full model
+has that boundary (``boundary="paper"``) on a dense global basis that is practical for moderate L
+only (docs/axisymmetric-dynamics.md); the slender model runs L = 100
+(examples/fig1_final_profiles.py).
 
 Run time (2 cores, measured 2026-12-17 with another job running): 4.0 s (alpha = 10), 20 s
 (alpha = 50), 48 s (alpha = 100), 191 s (alpha = 500: 181 steps, final grid (8, 120), 12 map

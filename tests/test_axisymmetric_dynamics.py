@@ -40,11 +40,18 @@ def small(nh10):
     return AxisymmetricDynamics(cell, 0.7)
 
 
+@pytest.fixture(scope="module", params=["mirror", "clamp"])
+def both_ends(request, nh10):
+    """The periodic half cell (Fourier) and the clamped one of the paper's domain (Lobatto)."""
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, 20, ends=request.param)
+    return AxisymmetricDynamics(cell, 0.7)
+
+
 # --------------------------------------------------------------------------- semi-discrete identities
-def test_newton_matrix_is_the_derivative_of_the_momentum_rows(small):
+def test_newton_matrix_is_the_derivative_of_the_momentum_rows(both_ends):
     """Finite differences of the momentum rows in u, v, a against the assembled blocks, and the
     one-pass reduced matrix against the blocks."""
-    dyn = small
+    dyn = both_ends
     rng = np.random.default_rng(1)
     y = _random_state(dyn, rng)
     Ku, Kv, M, mp, gu = dyn.jacobian_blocks(y)
@@ -65,10 +72,10 @@ def test_newton_matrix_is_the_derivative_of_the_momentum_rows(small):
     assert np.abs(apply(ru, rv) - (Kv @ ru + M @ (c * ru + rv))).max() < 1e-12 * np.abs(apply(ru, rv)).max()
 
 
-def test_power_of_inertia_and_viscous_forces(small):
+def test_power_of_inertia_and_viscous_forces(both_ends):
     """v . (Lagrange terms of T) = dT/dt along (u + t v, v + t a), and v . (viscous force) = 2 R
     (the dissipation rate): the identities behind the discrete energy law."""
-    dyn = small
+    dyn = both_ends
     rng = np.random.default_rng(2)
     y = _random_state(dyn, rng)
     u, v, a, _ = dyn.split(y)
@@ -252,7 +259,7 @@ def test_restart_refuses_a_different_run(nh10, tmp_path):
 
 # --------------------------------------------------------------------------- bad input
 @pytest.mark.parametrize("kw,match", [
-    (dict(boundary="paper"), "boundary"),
+    (dict(boundary="free"), "boundary"),
     (dict(n=3), "n=3"),
     (dict(N=8), "N=8"),
     (dict(amplitude=1.0), "amplitude"),
@@ -301,9 +308,12 @@ def test_cli_evolve_axisymmetric(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     back = ce.read_result(out)
     assert d["status"] == "t_end" and d["r_max"] == back.final_r_max and d["volume_drift"] < 1e-10
-    assert main(["evolve", "--model", "axisymmetric", "--alpha", "10", "--Oh", "1", "--boundary", "paper", "-o",
-                 str(tmp_path / "p.h5"), "--json"]) == 2
-    assert "periodic" in json.loads(capsys.readouterr().out)["message"]
+    assert main(["evolve", "--model", "axisymmetric", "--alpha", "10", "--Oh", "1", "--boundary", "paper", "--length",
+                 "10", "--n", "6", "--N", "16", "--mode", "2", "--amplitude", "0.05", "--t-end", "1", "-o",
+                 str(tmp_path / "p.h5"), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["status"] == "t_end" and d["volume_drift"] < 1e-10
+    assert ce.read_result(tmp_path / "p.h5").params["boundary"] == "paper"
 
 
 def test_damaged_evolution_files_are_refused(nh10, tmp_path):
@@ -470,3 +480,83 @@ def test_an_initial_state_beyond_locking_names_the_amplitude():
     m = ce.AxisymmetricModel(ce.Gent(Jm=10.0), 10.151)
     with pytest.raises(ce.AdmissibilityError, match="amplitude=0.9"):
         m.evolve(Oh=50.0, length=0.5, n=8, N=18, amplitude=0.9, mode=1, t_end=1.0, progress=False)
+
+
+# --------------------------------------------------------------------------- the paper's domain (clamped end)
+_PAPER_KW = dict(Oh=1.0, length=10.0, boundary="paper", n=6, amplitude=0.05, mode=2, t_end=5.0, steady_tol=0.0,
+                 dt=0.05, space_tol=1e3)
+
+
+def test_clamped_cell_state_is_incompressible_and_clamped(nh10):
+    """The initial state of the paper's domain: J = 1 (projected), p = 0 at the clamp so r = R and
+    z = L there, the volume of -L..L is 2L."""
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
+
+    run = Run(nh10, 1.0, AxialMap.uniform(20.0), 6, 24, "clamp")
+    a, coef = _perturbation(24, 0.1, None, 3)
+    y = _initial_state(run, a, coef)
+    dyn = run.dyn
+    assert np.abs(dyn.momentum(y)[1]).max() < 1e-13
+    assert dyn.diagnostics(y)[0] == pytest.approx(20.0, rel=1e-13)
+    assert dyn.surface_radius(y, np.array([np.pi]))[0] == pytest.approx(1.0, abs=1e-15)
+    r0 = dyn.surface_radius(y, np.array([0.0]))[0]
+    assert abs(r0 - 1.0) > 1e-3  # and it is perturbed
+
+
+def test_paper_boundary_run_keeps_the_clamp_and_the_invariants(nh10):
+    """A clamped domain (z = -10..10): the end stays at h = 1, the volume 2L, the energy decays, and
+    the transient converges geometrically in N on a fixed (uniform) map."""
+    runs = {N: nh10.evolve(N=N, **_PAPER_KW) for N in (24, 32, 48)}
+    r = runs[48]
+    assert r.status == "t_end" and r.stats["final_grid"] == [6, 48]
+    assert np.abs(r.snapshot_h[:, -1] - 1.0).max() < 1e-14  # h = h0 at the clamp, every snapshot
+    assert np.abs(r.volume - 20.0).max() < 1e-10 * 20.0
+    E = r.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max()) and E[-1] < E[0]
+    ref = r.final_r_max
+    d = [abs(runs[N].final_r_max - ref) for N in (24, 32)]
+    # geometric: a factor > 10 per 8 nodes (measured: 5.4e-8, 3.1e-9; 48 against 64: 5e-13)
+    assert d[0] < 1e-6 and d[1] < 0.1 * d[0]
+    assert runs[32].error_estimate > runs[48].error_estimate
+
+
+def test_lobatto_basis_reproduces_the_fourier_run_of_a_periodic_cell(nh10, tmp_path):
+    """The same periodic cell on the Legendre-Gauss-Lobatto basis (which carries the paper's clamp)
+    and on the Fourier one: independent discretisations, the same transient to 1e-9; and a Lobatto
+    run resumes bit for bit."""
+    kw = dict(Oh=1.0, length=14.0, n=6, N=32, amplitude=0.1, mode=1, t_end=3.0, steady_tol=0.0, dt=0.05,
+              space_tol=1e3)
+    fourier = nh10.evolve(**kw)
+    lob = nh10.evolve(basis="lobatto", output=tmp_path / "lob.h5", **kw)
+    assert abs(lob.final_r_max - fourier.final_r_max) < 1e-9
+    assert abs(lob.final_r_min - fourier.final_r_min) < 1e-9
+    assert np.abs(lob.h - fourier.h).max() < 1e-9
+    part = nh10.evolve(basis="lobatto", output=tmp_path / "part.h5", max_steps=27, **kw)
+    assert part.status == "max_steps"
+    res = nh10.evolve(basis="lobatto", output=tmp_path / "part.h5", restart=tmp_path / "part.h5", **kw)
+    assert np.array_equal(res.r_max, lob.r_max) and np.array_equal(res.h, lob.h)
+    with pytest.raises(ce.CheckpointError, match="basis"):
+        nh10.evolve(output=tmp_path / "part.h5", restart=tmp_path / "part.h5", **kw)
+    with pytest.raises(ValueError, match="basis"):
+        nh10.evolve(basis="fourier", **dict(kw, boundary="paper"))
+
+
+def test_paper_boundary_rebuilds_its_map_with_nodes_gathered_at_the_clamp(nh10):
+    """With a tight space_tol the clamped run rebuilds its map on the current surface; the rebuilt map
+    gathers nodes in the layer at the clamp (a smaller metric there than mid-domain) and the clamp,
+    the volume and the energy law hold through the rebuilds."""
+    r = nh10.evolve(**dict(_PAPER_KW, N=24, space_tol=1e-5, dt=None))
+    assert r.remaps and r.status == "t_end"
+    assert np.abs(r.snapshot_h[:, -1] - 1.0).max() < 1e-14
+    assert np.abs(r.volume - 20.0).max() < 1e-10 * 20.0
+    E = r.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max())
+    assert r.error_estimate <= 1e-5
+    from capelastic.models.axisymmetric_fields import SurfaceShape, map_from_state
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
+
+    run = Run(nh10, 1.0, AxialMap.uniform(20.0), 6, 32, "clamp")
+    x = run.dyn.x_of(_initial_state(run, *_perturbation(32, 0.05, 2, None)))
+    plain = AxialMap.from_shape(SurfaceShape(run.cell, x))  # the periodic monitor alone
+    dZ = map_from_state(run.cell, x).dZ(np.pi)
+    assert dZ < 0.3 * plain.dZ(np.pi)  # nodes gathered at the clamp

@@ -181,10 +181,17 @@ class AxisymmetricCell:
     n : int
         Radial nodes (``z`` has n, ``b`` and ``p`` have n - 1).
     N : int
-        Axial nodes 0..N of the :class:`~capelastic.numerics.fourier.MirrorGrid`.
+        Axial nodes 0..N of the :class:`~capelastic.numerics.fourier.MirrorGrid` (or degree of
+        the :class:`~capelastic.numerics.lobatto.LobattoGrid`).
     p_cut : int
-        Top axial cosine modes without a pressure partner (2 on the target grid; 0 on coarse
-        levels, where the pressure is only a starting value).
+        Top axial modes without a pressure partner (2 on the target grid; 0 on coarse levels,
+        where the pressure is only a starting value).
+    ends : {"mirror", "clamp"}
+        The end s = pi (Z = L/2): a mirror plane, or the paper's clamped end (``1Dbasic``: r = R,
+        z = Z there).  The end s = 0 is always a mirror plane.
+    basis : {"fourier", "lobatto"}
+        Axial basis: the mirror-folded Fourier grid (both ends mirror planes; the default for
+        periodic threads) or the Legendre-Gauss-Lobatto grid (any ``ends``; "clamp" needs it).
 
     Notes
     -----
@@ -192,8 +199,11 @@ class AxisymmetricCell:
     node, s node), ``w`` (n, N) (s nodes 1..N), ``p`` (n-1, N+1-p_cut) (radial node, cosine mode).
     """
 
-    def __init__(self, model, amap: AxialMap, n: int, N: int, p_cut: int = 2):
+    def __init__(self, model, amap: AxialMap, n: int, N: int, p_cut: int = 2, ends: str = "mirror",
+                 basis: str | None = None):
         import math
+
+        from ..numerics.lobatto import LobattoGrid
 
         if not math.isfinite(model.alpha):
             raise ValueError(f"alpha={model.alpha!r}: the full equilibrium needs a finite alpha (an elastic solid)")
@@ -202,15 +212,25 @@ class AxisymmetricCell:
         self.alpha = float(model.alpha)
         self.map = amap
         self.L = amap.L
-        self.grid = g = MirrorGrid(N)
+        basis = basis or ("fourier" if ends == "mirror" else "lobatto")
+        if ends not in ("mirror", "clamp"):
+            raise ValueError(f"ends={ends!r}: the end Z = L/2 of the cell is 'mirror' or 'clamp'")
+        if basis == "fourier" and ends == "mirror":
+            self.grid = g = MirrorGrid(N)
+        elif basis == "lobatto":
+            self.grid = g = LobattoGrid(N, right=ends)
+        else:
+            raise ValueError(f"basis={basis!r} with ends={ends!r}: the Fourier basis has mirror ends only; "
+                             "use basis='lobatto'")
+        self.ends, self.basis = ends, basis
         self.radial = rb = RadialBasis(n)
-        N1 = g.N + 1
         self.p_cut = int(p_cut)
-        self.Np = N1 - self.p_cut
+        self.Np = len(g.s) - self.p_cut
         if self.Np < 1:
             raise ValueError(f"p_cut={p_cut!r} leaves no pressure modes at N={g.N}")
-        self.Cp = np.cos(np.outer(g.s, np.arange(self.Np)))  # nodal values of the pressure modes
-        self.shapes = {"b": (rb.size("b"), N1), "w": (rb.size("z"), g.N), "p": (rb.size("p"), self.Np)}
+        self.Cp = g.pressure_values(self.Np)  # nodal values of the pressure modes
+        self.shapes = {"b": (rb.size("b"), len(g.even_nodes)), "w": (rb.size("z"), len(g.odd_nodes)),
+                       "p": (rb.size("p"), self.Np)}
         self.sizes = {k: v[0] * v[1] for k, v in self.shapes.items()}
         self.offsets = {}
         o = 0
@@ -224,12 +244,17 @@ class AxisymmetricCell:
                          "zt": ("w", 1, "Eo"), "zs": ("w", 0, "Do")}
         self.t_pts = {"e": rb.t_e, "p": rb.t_p, "s": np.array([1.0])}
         _, self.dZk, self.map_normalisation = amap.nodes(g)
-        # The discrete map: the cosine interpolant of the nodal metric (a_0 = L/(2 pi) exactly by
-        # the normalisation) and its integral.  Off-node evaluations (sections, transfers, plots) use
+        # The discrete map: the interpolant (cosine or Legendre series) of the nodal metric (its
+        # integral is L/2 at s = pi exactly by the normalisation) and its integral.  Off-node evaluations (sections, transfers, plots) use
         # it rather than the exact series, whose derivative at the mirror planes loses ~n^2 eps
         # (measured: 1e-9 in K at the neck plane at alpha = 100)
-        self.dZ_cos = g.cos_coefficients(self.dZk)
+        self.dZ_series = g.metric_series(self.dZk)
         self.Zk = self.Z_of_s(g.s)
+        # the clamped end (ends="clamp"): b = 1/2 there is no unknown; its share of the primitives
+        # b and b_s is a constant, added like the map's share Z'(s) of z_s
+        self._fixed = {}
+        if g.clamped is not None:
+            self._fixed = {"b": 0.5 * g.clamped[0], "bs": 0.5 * g.clamped[1]}
         ws = g.weights[None, :]
         self.weights = {"e": (rb.w_e / 2)[:, None] * ws * self.dZk, "p": (rb.w_p / 2)[:, None] * ws * self.dZk,
                         "s": ws}
@@ -241,29 +266,36 @@ class AxisymmetricCell:
 
     def __repr__(self):
         return (f"AxisymmetricCell(L={self.L:.10g}, alpha={self.alpha:g}, n={self.radial.n}, N={self.grid.N}, "
-                f"p_cut={self.p_cut})")
+                f"p_cut={self.p_cut}, ends={self.ends!r}, basis={self.basis!r})")
 
     # ------------------------------------------------------------------ the discrete map
     def Z_of_s(self, s):
-        r"""Reference coordinate of the discrete map, :math:`a_0 s + \sum_m a_m\sin(ms)/m`."""
-        a = self.dZ_cos
-        m = np.arange(1, len(a))
-        return a[0] * np.asarray(s, dtype=float) + MirrorGrid.eval_sin(a[1:] / m, s)
+        r"""Reference coordinate of the discrete map, the integral of the metric's interpolant
+        (Fourier: :math:`a_0 s + \sum_m a_m\sin(ms)/m`)."""
+        return self.grid.map_Z(self.dZ_series, s)
 
-    def dZ_of_s(self, s):
-        """Metric of the discrete map (the cosine interpolant of the nodal metric)."""
-        return MirrorGrid.eval_cos(self.dZ_cos, s)
+    def dZ_of_s(self, s, derivative: int = 0):
+        """Metric of the discrete map (the interpolant of the nodal metric), or its derivatives."""
+        return self.grid.map_dZ(self.dZ_series, s, derivative)
 
     def s_of_Z(self, Z, tol: float = 1e-15):
         """Inverse of the discrete map on the half cell (Newton from the nodal interpolant)."""
         Z = np.clip(np.asarray(Z, dtype=float), 0.0, self.L / 2)
-        s = np.interp(Z, np.append(self.Zk, self.L / 2), np.append(self.grid.s, np.pi))
+        s = np.interp(Z, *self.node_table(self.Zk))
         for _ in range(50):
             ds = (self.Z_of_s(s) - Z) / self.dZ_of_s(s)
             s = np.clip(s - ds, 0.0, np.pi)
             if np.max(np.abs(ds), initial=0.0) < tol:
                 break
         return s
+
+    def node_table(self, values_at_nodes):
+        """(values, s) at the nodes and at s = pi (L/2 there: the Fourier grid has no node at pi),
+        the table of a monotone interpolation in s."""
+        g = self.grid
+        if g.s[-1] < np.pi:
+            return np.append(values_at_nodes, self.L / 2), np.append(g.s, np.pi)
+        return np.asarray(values_at_nodes, dtype=float), g.s
 
     # ------------------------------------------------------------------ packing
     def unpack(self, x) -> dict:
@@ -283,6 +315,8 @@ class AxisymmetricCell:
         """Primitive values (b, bt, bs, zt, zs) at the point set ``where`` ('e', 'p', 's')."""
         out = self.primitive_rates(fields, where)
         out["zs"] = out["zs"] + self.dZk
+        for k, v in self._fixed.items():  # the clamped end's b = 1/2 (constant in t)
+            out[k] = out[k] + v
         return out
 
     # ------------------------------------------------------------------ local terms
@@ -480,10 +514,12 @@ class AxisymmetricCell:
         Vz = self._rad("w", "e", 0)
         sw = g.weights[None, :] * self.dZk
         te = rb.t_e
-        inv_a2 = np.ones((len(te), g.N + 1)) if x is None else 1.0 / (2 * (Vb @ self.unpack(x)["b"]))
-        wb = (rb.w_e / 2 * te)[:, None] * inv_a2 * sw
+        # block diagonal in s: the quadrature points are the nodes (those of the unknowns)
+        sb, sz = sw[:, g.even_nodes], sw[:, g.odd_nodes]
+        inv_a2 = np.ones((len(te), sb.shape[1])) if x is None else 1.0 / (2 * (Vb @ self.unpack(x)["b"]))
+        wb = (rb.w_e / 2 * te)[:, None] * inv_a2 * sb
         Mb = np.einsum("ei,ek,ej->kij", Vb, wb, Vb)
-        wz = np.broadcast_to((rb.w_e / 2)[:, None] * sw, (len(te), g.N + 1))[:, 1:]
+        wz = np.broadcast_to((rb.w_e / 2)[:, None] * sz, (len(te), sz.shape[1]))
         Mz = np.einsum("ei,ek,ej->kij", Vz, wz, Vz)
         M = np.zeros((self.n_dof, self.n_dof))
         for f, Mk in (("b", Mb), ("w", Mz)):
@@ -512,8 +548,8 @@ class AxisymmetricCell:
         if self._lumped is None:
             rb, g = self.radial, self.grid
             sw = g.weights[None, :] * self.dZk
-            wb = self._rad("b", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)
-            wz = self._rad("w", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)[:, 1:]
+            wb = self._rad("b", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)[:, g.even_nodes]
+            wz = self._rad("w", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)[:, g.odd_nodes]
             self._lumped = self.pack(wb, wz, np.ones(self.shapes["p"]))
         return self._lumped
 
@@ -561,12 +597,13 @@ class AxisymmetricCell:
         r"""Initial guess from a slender ``shape`` (bead at z = 0; ``z -> (h, h', h'')``) in slender
         kinematics: :math:`r = R h(z)`, z uniform across the section at the node's slender position,
         and the pressure that balances the normal traction, :math:`p = P_{rR} h + \alpha\gamma\kappa`."""
-        zg = self.map.slender_z(self.grid.s)
+        g = self.grid
+        zg = self.map.slender_z(g.s)
         h, hp, hpp = shape(zg)
         q1 = 1 + hp * hp
         kap = 1 / (h * np.sqrt(q1)) - hpp / q1**1.5
-        b = np.tile(h * h / 2, (self.shapes["b"][0], 1))
-        w = np.tile((zg - self.Zk)[1:], (self.shapes["w"][0], 1))
+        b = np.tile((h * h / 2)[g.even_nodes], (self.shapes["b"][0], 1))
+        w = np.tile((zg - self.Zk)[g.odd_nodes], (self.shapes["w"][0], 1))
         P, _ = self.model.constitutive(np.stack([h, 0 * h, 0 * h, 1 / h**2, h]))
         p = self.pressure_modes(np.tile(P[0] * h + self.coef * kap, (self.shapes["p"][0], 1)))
         return self.pack(b, w, p)
@@ -577,4 +614,4 @@ class AxisymmetricCell:
 
     def pressure_modes(self, p_nodal) -> np.ndarray:
         """Pressure unknowns (truncated cosine coefficients) of nodal values (n - 1, N + 1)."""
-        return self.grid.cos_coefficients(np.asarray(p_nodal, dtype=float).T).T[:, : self.Np]
+        return self.grid.pressure_coefficients(np.asarray(p_nodal, dtype=float).T, self.Np).T

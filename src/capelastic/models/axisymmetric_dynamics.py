@@ -115,7 +115,9 @@ class AxisymmetricDynamics:
         self.Vz = cell._rad("w", "e", 0)
         self.te = rb.t_e[:, None]
         self.cw = cell.weights["e"]
-        self.cwz = self.cw[:, 1:]
+        # the kinetic terms live at the nodes of the unknowns (quadrature points = nodes)
+        self.cwb = self.cw[:, cell.grid.even_nodes]
+        self.cwz = self.cw[:, cell.grid.odd_nodes]
         nb, nw = cell.sizes["b"], cell.sizes["w"]
         Nb, Nw = cell.shapes["b"][1], cell.shapes["w"][1]
         # indices of the per-s-node radial blocks in u (b: (i, k) -> i Nb + k; w: nb + i Nw + k - 1)
@@ -143,7 +145,7 @@ class AxisymmetricDynamics:
     def inertia(self, u, v, a) -> np.ndarray:
         r""":math:`\mathrm d_t\partial_{\dot u}\mathcal T - \partial_u\mathcal T` (rows of u)."""
         be, vbe, abe, vwe, awe = self._kinetic_points(u, v, a)
-        al, t, cw = self.alpha, self.te, self.cw
+        al, t, cw = self.alpha, self.te, self.cwb
         gb = al * cw * t * (abe / (2 * be) - vbe * vbe / (4 * be * be))
         gw = al * self.cwz * awe
         return np.concatenate([(self.Vb.T @ gb).ravel(), (self.Vz.T @ gw).ravel()])
@@ -162,7 +164,7 @@ class AxisymmetricDynamics:
 
     def _mass_weights(self, be):
         """Pointwise weights of the kinetic mass: b points (alpha c t / 2b) and w points (alpha c)."""
-        return (self.alpha * self.cw * self.te / (2 * be),
+        return (self.alpha * self.cwb * self.te / (2 * be),
                 np.broadcast_to(self.alpha * self.cwz, self.cwz.shape))
 
     def mass_inverse(self, u, sparse: bool = False):
@@ -190,7 +192,7 @@ class AxisymmetricDynamics:
     def inertia_jacobians(self, u, v, a):
         """(d/du, d/dv, d/da) of :meth:`inertia` (dense, block-diagonal in s)."""
         be, vbe, abe, _, _ = self._kinetic_points(u, v, a)
-        al, t, cw = self.alpha, self.te, self.cw
+        al, t, cw = self.alpha, self.te, self.cwb
         Ku = self._blocks(al * cw * t * (-abe / (2 * be**2) + vbe**2 / (2 * be**3)))
         Kv = self._blocks(al * cw * t * (-vbe / (2 * be**2)))
         return Ku, Kv, self._blocks(*self._mass_weights(be))
@@ -281,16 +283,12 @@ class AxisymmetricDynamics:
         c = self.cell
         g = c.grid
         out = y.copy()
-        m = np.arange(g.N + 1) / g.N
-        sig_c = np.exp(-36.0 * m**order)
-        sig_s = sig_c[1:]
+        sig_c, sig_s = g.filter_factors(1.0, 36.0, order)
         for sl in (self.su, self.sv, self.sa):
             f = self._fields(y[sl])
-            b = (g.cos_coefficients(f["b"].T) * sig_c[:, None])
-            w = (g.sin_coefficients(f["w"].T) * sig_s[:, None])
-            bn = np.cos(np.outer(g.s, np.arange(g.N + 1))) @ b
-            wn = np.sin(np.outer(g.s[1:], np.arange(1, g.N + 1))) @ w
-            out[sl] = np.concatenate([bn.T.ravel(), wn.T.ravel()])
+            b = g.even_series(f["b"].T, end=0.5 if sl is self.su else 0.0) * sig_c[:, None]
+            w = g.odd_series(f["w"].T) * sig_s[:, None]
+            out[sl] = np.concatenate([g.even_values(b).T.ravel(), g.odd_values(w).T.ravel()])
         return out
 
     def rhs(self, y, out) -> int:
@@ -333,7 +331,7 @@ class AxisymmetricDynamics:
                 He[key] = He[key] + val if key in He else val
         A = cl._assemble(loc)
         be, vbe, abe, _, _ = self._kinetic_points(u, v, a)
-        al, t, cw = self.alpha, self.te, self.cw
+        al, t, cw = self.alpha, self.te, self.cwb
         mb, mw = self._mass_weights(be)
         ivb = al * cw * t * (-vbe / (2 * be**2))
         db = al * cw * t * (-abe / (2 * be**2) + vbe**2 / (2 * be**3)) + c * ivb + c * c * mb
@@ -354,7 +352,7 @@ class AxisymmetricDynamics:
         """Current surface radius r(R = 1) at computational coordinates s (spectral interpolant)."""
         c = self.cell
         bs = self._fields(y[self.su])["b"][-1]  # the last b node is the surface t = 1
-        b = c.grid.eval_cos(c.grid.cos_coefficients(bs), s)
+        b = c.grid.eval_even(c.grid.even_series(bs, end=0.5), s)
         if not np.all(b > 0):
             from ..errors import ConvergenceError
 
@@ -374,13 +372,13 @@ class AxisymmetricDynamics:
         parts = c.energy_parts(x)
         to_full = 4.0 / self.alpha  # half cell, per 2 pi, mu h0^3  ->  period, per pi, gamma h0^2
         be, vbe, _, vwe, _ = self._kinetic_points(u, v, a)
-        kin = 2.0 * float(np.sum(self.cw * self.te * vbe**2 / (2 * be)) + np.sum(self.cwz * vwe**2))
+        kin = 2.0 * float(np.sum(self.cwb * self.te * vbe**2 / (2 * be)) + np.sum(self.cwz * vwe**2))
         diss = 8.0 * self.Oh * float(np.sum(self.cw * self.dissipation_points(u, v))) if self.Oh > 0 else 0.0
         fl = c.unpack(x)
         g = c.grid
         # volume per period / pi = 2 int_0^pi 2 q z_s ds at t = 1 (q = b there)
-        zs = fl["w"][-1] @ g.Do.T + c.dZk
-        vol = 2.0 * float(np.sum(g.weights * 2 * fl["b"][-1] * zs))
+        ps = c.primitives(fl, "s")
+        vol = 2.0 * float(np.sum(g.weights * 2 * ps["b"][0] * ps["zs"][0]))
         fv = self._fields(v)
         tb = c.radial.t_b[:, None]
         vr = np.sqrt(tb) * np.abs(fv["b"]) / np.sqrt(2 * fl["b"])
@@ -396,19 +394,29 @@ class AxisymmetricDynamics:
         :math:`r = R\rho(Z)`, :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)` with
         :math:`p = \sum_m c_m\cos(2\pi m Z/L)` (zero mean: the period stays L), so
         :math:`h^2 = 1 + a p + O(a^2)` as in the slender ``evolve``.  On the uniform map
-        :math:`2\pi m Z/L = m s` and the discrete J is 1 at every node exactly."""
+        :math:`2\pi m Z/L = m s` and, on the Fourier grid, the discrete J is 1 at every node exactly.
+
+        A clamped cell (``ends="clamp"``) needs :math:`p = 0` at the clamp (r = R there): the mode
+        :math:`\cos((K+1)s)` above the highest one given is added with the coefficient that makes
+        :math:`p(\pi) = 0` (the mean stays zero).  On its polynomial grid the discrete J is 1 only to
+        the grid's truncation error: the caller projects the state onto the constraint."""
         c = self.cell
         L = c.L
         if np.ptp(c.dZk) > 1e-12 * np.max(c.dZk):
             raise ValueError("perturbed_state needs a cell on the uniform map (AxialMap.uniform): on another map "
                              "the state would not be exactly incompressible")
-        m = np.arange(1, len(coefficients) + 1)
         cm = np.asarray(coefficients, dtype=float)
-        s = c.grid.s
+        if c.ends == "clamp":
+            K = len(cm)
+            end = float(np.sum(cm * (-1.0) ** np.arange(1, K + 1)))
+            cm = np.append(cm, end * (-1.0) ** K)
+        m = np.arange(1, len(cm) + 1)
+        g = c.grid
+        s = g.s
         pz = np.cos(np.outer(s, m)) @ cm
-        b = np.tile(1.0 / (2.0 * (1.0 - amplitude * pz)), (c.shapes["b"][0], 1))
+        b = np.tile((1.0 / (2.0 * (1.0 - amplitude * pz)))[g.even_nodes], (c.shapes["b"][0], 1))
         w = -amplitude * (np.sin(np.outer(s, m)) @ (cm * L / (2 * np.pi * m)))
-        w = np.tile(w[1:], (c.shapes["w"][0], 1))
+        w = np.tile(w[g.odd_nodes], (c.shapes["w"][0], 1))
         x0 = c.uniform_state()
         y = np.zeros(self.n)
         y[self.su] = np.concatenate([b.ravel(), w.ravel()])

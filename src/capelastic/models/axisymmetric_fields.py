@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..numerics.fourier import MirrorGrid
 from ..numerics.polynomials import lagrange_matrices
 from .axisymmetric_cell import kinematics
 
@@ -43,9 +42,12 @@ __all__ = ["FieldEvaluator", "diagnostics", "tension", "eshelby", "resolution_ta
 
 
 class FieldEvaluator:
-    """Primitive fields of a discrete state at arbitrary (t, s) for the radial points ``t``."""
+    """Primitive fields of a discrete state at arbitrary (t, s) for the radial points ``t``.
 
-    def __init__(self, cell, x, t=None):
+    ``rates``: x holds rates of the unknowns (a velocity), not positions: the clamped end of a
+    ``ends="clamp"`` cell then has b = 0, not 1/2."""
+
+    def __init__(self, cell, x, t=None, rates: bool = False):
         self.cell = cell
         rb, g = cell.radial, cell.grid
         self.t = rb.t_e if t is None else np.atleast_1d(np.asarray(t, dtype=float))
@@ -56,15 +58,18 @@ class FieldEvaluator:
         rows = {"b": Vb @ fl["b"], "bt": Db @ fl["b"], "w": Vz @ fl["w"], "wt": Dz @ fl["w"],
                 "p": Vp @ cell.pressure_nodal(x)}
         self.rows = rows
-        self.cos = {k: g.cos_coefficients(rows[k].T).T for k in ("b", "bt", "p")}
-        self.sin = {k: g.sin_coefficients(rows[k].T).T for k in ("w", "wt")}
+        self.grid = g
+        self.cos = {"b": g.even_series(rows["b"].T, end=0.0 if rates else 0.5).T,
+                    "bt": g.even_series(rows["bt"].T, end=0.0).T, "p": g.nodal_series(rows["p"].T).T}
+        self.sin = {k: g.odd_series(rows[k].T).T for k in ("w", "wt")}
 
     def ev_cos(self, key, s, d: int = 0):
-        """Even field ``key`` at s of shape (nt, ns)."""
-        return MirrorGrid.eval_cos(self.cos[key][:, None, :], s, d)
+        """Even field ``key`` (b, bt, p: cosine or Legendre series) at s of shape (nt, ns)."""
+        return self.grid.eval_even(self.cos[key][:, None, :], s, d)
 
     def ev_sin(self, key, s, d: int = 0):
-        return MirrorGrid.eval_sin(self.sin[key][:, None, :], s, d)
+        """Odd field ``key`` (w, wt: sine or Legendre series, zero at the ends) at s (nt, ns)."""
+        return self.grid.eval_odd(self.sin[key][:, None, :], s, d)
 
     def primitives(self, s) -> dict:
         """b, bt, bs, zt, zs, z, Z, p, Zp, bss at (t_i, s[i, j]); ``s`` of shape (nt, ns)."""
@@ -81,11 +86,10 @@ class FieldEvaluator:
         z0 = np.atleast_1d(np.asarray(z0, dtype=float))
         cell = self.cell
         nt = len(self.t)
-        zn = cell.Zk[None, :] + np.concatenate([np.zeros((nt, 1)), self.rows["w"]], axis=1)
-        s_nodes = np.append(cell.grid.s, np.pi)
+        zn = cell.Zk[None, :] + cell.grid.full_odd(self.rows["w"])
         s = np.empty((nt, len(z0)))
         for i in range(nt):
-            s[i] = np.interp(z0, np.append(zn[i], cell.L / 2), s_nodes)
+            s[i] = np.interp(z0, *cell.node_table(zn[i]))
         prev = np.inf
         for _ in range(60):
             pr = self.primitives(s)
@@ -174,9 +178,9 @@ def diagnostics(cell, x) -> dict:
     out["sphericity"] = float(kappa * r0 / 2)
     pa = FieldEvaluator(cell, x, t=[0.0]).ev_cos("p", ends)[0]
     out["p_axis_bead"], out["p_axis_neck"] = float(pa[0]), float(pa[1])
-    Z_sec = np.append(cell.Zk, cell.L / 2)
-    K, Tm = _eshelby_s(cell, x, np.append(g.s, np.pi))
-    z_sec = np.clip(np.append(cell.Zk + np.concatenate([[0.0], cell.unpack(x)["w"][-1]]), cell.L / 2), 0, cell.L / 2)
+    Z_sec, s_sec = cell.node_table(cell.Zk)
+    K, Tm = _eshelby_s(cell, x, s_sec)
+    z_sec = np.clip(cell.node_table(cell.Zk + g.full_odd(cell.unpack(x)["w"][-1]))[0], 0, cell.L / 2)
     T = tension(cell, x, z_sec)
     out.update(Z_sections=Z_sec, K_of_Z=K, Tmat_of_Z=Tm, z_sections=z_sec, T_of_z=T)
     for key, arr in (("Tbar", T), ("Kbar", K), ("Tbar_material", Tm)):
@@ -199,30 +203,44 @@ def resolution_tails(cell, x) -> dict:
     from numpy.polynomial import legendre as Lg
 
     f = cell.unpack(x)
+    g = cell.grid
     rad = ax = 0.0
     floor = {"b": 0.0, "w": 1e-8 * cell.L}
     for key, nodes in (("b", cell.radial.t_b), ("w", cell.radial.t_z)):
         c = np.linalg.solve(Lg.legvander(2 * nodes - 1, len(nodes) - 1), f[key])
         rad = max(rad, float(np.max(np.abs(c[-2:])) / max(np.max(np.abs(c)), floor[key])))
-        a = np.abs(cell.grid.cos_coefficients(f[key].T).T if key == "b" else cell.grid.sin_coefficients(f[key].T).T)
+        a = np.abs(g.even_series(f[key].T, end=0.5).T if key == "b" else g.odd_series(f[key].T).T)
         ax = max(ax, float(np.max(a[:, 2 * a.shape[1] // 3:]) / max(np.max(a), floor[key])))
     return {"radial": rad, "axial": ax}
 
 
-def transfer(cell_from: AxisymmetricCell, x_from, cell_to: AxisymmetricCell) -> np.ndarray:
+def transfer(cell_from: "AxisymmetricCell", x_from, cell_to: "AxisymmetricCell", rates: bool = False) -> np.ndarray:
     r"""Interpolate a state to another discretisation in the *reference* coordinates (R, Z).
 
     Every unknown of ``cell_to`` sits at a material point :math:`(R_i, \mathcal Z_{to}(s_k))`; its
     value is the spectral interpolant of ``cell_from`` at the same material point.  ``w = z - Z``
-    is a property of the material point, so it transfers unchanged."""
-    rt = cell_to.radial
+    is a property of the material point, so it transfers unchanged.  ``rates``: x holds rates
+    (see :class:`FieldEvaluator`).  Both cells must have the same ends."""
+    if cell_from.ends != cell_to.ends:
+        raise ValueError(f"transfer between cells with different ends ({cell_from.ends!r}, {cell_to.ends!r})")
+    rt, gt = cell_to.radial, cell_to.grid
     s_src = cell_from.s_of_Z(cell_to.Zk)
     out = {}
     for key, nodes in (("b", rt.t_b), ("w", rt.t_z), ("p", rt.t_p)):
-        fe = FieldEvaluator(cell_from, x_from, t=nodes)
+        fe = FieldEvaluator(cell_from, x_from, t=nodes, rates=rates)
         s = np.tile(s_src, (len(nodes), 1))
-        out[key] = fe.ev_sin("w", s[:, 1:]) if key == "w" else fe.ev_cos(key, s)
+        if key == "w":
+            out[key] = fe.ev_sin("w", s[:, gt.odd_nodes])
+        else:
+            out[key] = fe.ev_cos(key, s[:, gt.even_nodes] if key == "b" else s)
     return cell_to.pack(out["b"], out["w"], cell_to.pressure_modes(out["p"]))
+
+
+#: Width (units h0, the section radius) of the layer at a clamped end where a rebuilt map gathers
+#: nodes: the end section is held at r = R while the thread beside it deforms (measured, alpha = 10,
+#: one wavelength on the paper's domain: 8 map rebuilds instead of 19 to t = 290, reached in 200 s
+#: instead of 300 s).
+CLAMP_LAYER_WIDTH = 1.0
 
 
 class SurfaceShape:
@@ -237,18 +255,18 @@ class SurfaceShape:
     def __init__(self, cell, x):
         g = cell.grid
         f = cell.unpack(x)
-        m = np.arange(g.N + 1) / (0.5 * g.N)
-        sig = np.exp(-36.0 * m**8)
-        b = (g.cos_coefficients(f["b"][-1]) * sig)          # the surface row t = 1
-        w = (g.sin_coefficients(f["w"][-1]) * sig[1:])
+        sig_e, sig_o = g.filter_factors(0.5, 36.0, 8)
+        b = g.even_series(f["b"][-1], end=0.5) * sig_e          # the surface row t = 1
+        w = g.odd_series(f["w"][-1]) * sig_o
         self.cell, self.L = cell, cell.L
         self._b, self._w = b, w
 
     def _z(self, s, d=0):
         c = self.cell
+        g = c.grid
         if d == 0:
-            return c.Z_of_s(s) + MirrorGrid.eval_sin(self._w, s)
-        return MirrorGrid.eval_cos(c.dZ_cos, s, d - 1) + MirrorGrid.eval_sin(self._w, s, d)
+            return c.Z_of_s(s) + g.eval_odd(self._w, s)
+        return c.dZ_of_s(s, d - 1) + g.eval_odd(self._w, s, d)
 
     def s_of_z(self, z):
         z = np.clip(np.asarray(z, dtype=float), 0.0, self.L / 2)
@@ -267,7 +285,7 @@ class SurfaceShape:
         zm = np.where(zm > self.L / 2, self.L - zm, zm)  # mirror planes at 0 and L/2
         sign = np.where(np.mod(z, self.L) > self.L / 2, -1.0, 1.0)
         s = self.s_of_z(zm)
-        b, bs, bss = (MirrorGrid.eval_cos(self._b, s, d) for d in (0, 1, 2))
+        b, bs, bss = (self.cell.grid.eval_even(self._b, s, d) for d in (0, 1, 2))
         zs, zss = self._z(s, 1), self._z(s, 2)
         h = np.sqrt(2 * b)
         hs = bs / h
@@ -286,4 +304,6 @@ def map_from_state(cell, x, *, cluster: bool = True):
     map it is a coordinate choice: it decides the resolution, never the solution."""
     from .axisymmetric_grid import AxialMap
 
-    return AxialMap.from_shape(SurfaceShape(cell, x), cluster=cluster)
+    # a clamped end: nodes gathered in a layer of one section radius at the clamp as well
+    end = CLAMP_LAYER_WIDTH if cell.ends == "clamp" else None
+    return AxialMap.from_shape(SurfaceShape(cell, x), cluster=cluster, end_width=end)

@@ -135,6 +135,10 @@ def periodic_bump(L: float, zj: float, w: float, A: float = 10.0):
     return lambda z: A * (P(2 * np.pi * z / L - thj) + P(2 * np.pi * z / L + thj)) * (1 - rho) / (1 + rho)
 
 
+#: Height of the monitor's bump at a clamped end (``AxialMap.from_shape(end_width=...)``).
+END_BUMP = 10.0
+
+
 class AxialMap:
     r"""The map :math:`Z = \mathcal Z(s)` of the half cell, :math:`\mathcal Z(0) = 0`,
     :math:`\mathcal Z(\pi) = L/2`, increasing (see the module docstring).
@@ -173,7 +177,7 @@ class AxialMap:
         return cls(L, [L / 4, L / 4], slender_z=lambda s: L * np.asarray(s, dtype=float) / (2 * np.pi))
 
     @classmethod
-    def from_shape(cls, shape, *, cluster: bool = True) -> "AxialMap":
+    def from_shape(cls, shape, *, cluster: bool = True, end_width: float | None = None) -> "AxialMap":
         r"""Equidistribute :math:`h^{-1/2}\sqrt{1+h'^2}\,[1 + \text{bump}]` along the slender ``shape``
         (a callable ``z -> (h, h', h'')`` with the bead at z = 0 and an attribute ``L``).
 
@@ -187,6 +191,9 @@ class AxialMap:
         L = float(shape.L)
         b = L / 2
         bump = _cluster_bump(shape) if cluster else None
+        if end_width is not None:  # nodes gathered at the end Z = L/2 too (a clamped end's layer)
+            end = periodic_bump(L, b, float(end_width), END_BUMP)
+            bump = end if bump is None else (lambda z, b1=bump, b2=end: b1(z) + b2(z))
 
         def f(z):
             h, hp, _ = shape(z)

@@ -80,6 +80,79 @@ class MirrorGrid:
     def __repr__(self):
         return f"MirrorGrid(N={self.N})"
 
+    # ------------------------------------------------------------------ the axial-basis interface
+    # (shared with capelastic.numerics.lobatto.LobattoGrid: the cell and its fields use only these)
+    kind = "mirror"
+    #: no end is clamped: both ends are mirror planes
+    clamped = None
+
+    @property
+    def even_nodes(self):
+        """Nodes that carry even-field (b) unknowns: all."""
+        return np.arange(self.N + 1)
+
+    @property
+    def odd_nodes(self):
+        """Nodes that carry odd-field (w) unknowns: k = 1..N (an odd field vanishes at s = 0)."""
+        return np.arange(1, self.N + 1)
+
+    def full_even(self, rows, end=0.0):
+        """Even-field values at every node (last axis): the unknowns themselves."""
+        return np.asarray(rows, dtype=float)
+
+    def full_odd(self, rows):
+        """Odd-field values at every node (last axis): a zero prepended for s = 0."""
+        rows = np.asarray(rows, dtype=float)
+        return np.concatenate([np.zeros(rows.shape[:-1] + (1,)), rows], axis=-1)
+
+    def even_series(self, vals, end=0.0):
+        return self.cos_coefficients(vals)
+
+    def nodal_series(self, full):
+        """Series (axis 0) of values at every node (axis 0) of an even field (the pressure)."""
+        return self.cos_coefficients(full)
+
+    def odd_series(self, vals):
+        return self.sin_coefficients(vals)
+
+    def even_values(self, coefficients):
+        """Values at the nodes (axis 0) of a cosine series (coefficients along axis 0)."""
+        return np.cos(np.outer(self.s, np.arange(self.N + 1))) @ coefficients
+
+    def odd_values(self, coefficients):
+        return np.sin(np.outer(self.s[1:], np.arange(1, self.N + 1))) @ coefficients
+
+    def eval_even(self, coefficients, s, derivative: int = 0):
+        return self.eval_cos(coefficients, s, derivative)
+
+    def eval_odd(self, coefficients, s, derivative: int = 0):
+        return self.eval_sin(coefficients, s, derivative)
+
+    def pressure_values(self, Np: int):
+        """Values at the nodes of the pressure modes cos(m s), m < Np, (N+1, Np)."""
+        return np.cos(np.outer(self.s, np.arange(Np)))
+
+    def pressure_coefficients(self, nodal, Np: int):
+        return self.cos_coefficients(nodal)[:Np]
+
+    def metric_series(self, dZk):
+        return self.cos_coefficients(dZk)
+
+    def map_Z(self, coefficients, s):
+        r""":math:`a_0 s + \sum_m a_m\sin(ms)/m`: the integral of the metric's cosine series."""
+        a = np.asarray(coefficients, dtype=float)
+        m = np.arange(1, len(a))
+        return a[0] * np.asarray(s, dtype=float) + self.eval_sin(a[1:] / m, s)
+
+    def map_dZ(self, coefficients, s, derivative: int = 0):
+        return self.eval_cos(coefficients, s, derivative)
+
+    def filter_factors(self, cutoff: float, strength: float = 36.0, order: int = 36):
+        r""":math:`e^{-a (m/(c N))^p}` for the cosine (m = 0..N) and the sine (m = 1..N) series."""
+        m = np.arange(self.N + 1) / (cutoff * self.N)
+        sig = np.exp(-strength * m**order)
+        return sig, sig[1:]
+
     def cos_coefficients(self, f):
         """Coefficients a_m (m = 0..N) of the even trigonometric interpolant (along axis 0)."""
         return self._cos_inv @ f

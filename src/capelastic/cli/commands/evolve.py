@@ -9,7 +9,7 @@ def add_arguments(p):
     from .. import add_material_arguments
 
     p.add_argument("--model", choices=("slender", "axisymmetric"), default="slender",
-                   help="slender (h(z), default) or the full axisymmetric model (a periodic cell)")
+                   help="slender (h(z), default) or the full axisymmetric model")
     p.add_argument("--alpha", type=float, required=True, help="elastocapillary number gamma/(mu h0)")
     p.add_argument("--Oh", type=float, required=True, help="Ohnesorge number")
     p.add_argument("--prestretch", type=float, default=1.0, help="axial pre-stretch (default 1)")
@@ -20,7 +20,8 @@ def add_arguments(p):
     p.add_argument("--N", type=int, default=32, help="axisymmetric: initial axial nodes (default 32; grows)")
     p.add_argument("--space-tol", type=float, default=1e-6, help="axisymmetric: largest axial spectral tail "
                    "(default 1e-6)")
-    p.add_argument("--boundary", choices=["periodic", "paper"], default="periodic")
+    p.add_argument("--boundary", choices=["periodic", "paper"], default="periodic",
+                   help="periodic cell (default) or the paper's Fig. 1 domain -L..L, clamped at z = +-L")
     p.add_argument("--amplitude", type=float, default=0.01, help="relative perturbation of h^2 (default 0.01)")
     p.add_argument("--mode", type=int, default=None, help="single perturbation mode k (default: random)")
     p.add_argument("--seed", type=int, default=None, help="seed of the random perturbation")
@@ -51,11 +52,10 @@ def run(args):
     if args.model == "axisymmetric":
         if args.prestretch != 1.0:
             raise ValueError(f"--prestretch={args.prestretch!r}: the full axisymmetric model has no pre-stretch")
-        if args.boundary != "periodic":
-            raise ValueError(f"--boundary={args.boundary!r}: the full axisymmetric model supports 'periodic' only")
         m = AxisymmetricModel(mat, args.alpha)
         length = args.length if args.length is not None else m.fastest_mode(args.Oh).wavelength
         r = m.evolve(Oh=args.Oh, length=length, n=8 if args.n is None else args.n, N=args.N, space_tol=args.space_tol,
+                     boundary=args.boundary,
                      steady_tol=1e-7 if args.steady_tol is None else args.steady_tol,
                      checkpoint_every=100 if args.checkpoint_every is None else args.checkpoint_every, **common)
         d = r.to_dict()

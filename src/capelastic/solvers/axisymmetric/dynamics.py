@@ -8,7 +8,11 @@ reduced Newton matrix of :mod:`capelastic.numerics.mechanics`; the files are the
 files of :mod:`capelastic.results.checkpoint`.
 
 Domain: one period L of a thread mirror-symmetric about z = 0 and z = L/2 (the half cell of the
-equilibria; the ``"periodic"`` boundary).  Lagrangian: the free surface is material.
+equilibria; the ``"periodic"`` boundary, Fourier in s), or the paper's Fig. 1 domain
+(``"paper"``): -L <= z <= L, symmetric about z = 0 (``symmetry``) and clamped at z = +-L
+(``1Dbasic``: no slip, r = R, z = L), computed on 0 <= z <= L with the Legendre-Gauss-Lobatto basis
+of :mod:`capelastic.numerics.lobatto` (a cell of period 2L whose end Z = L is clamped).
+Lagrangian: the free surface is material.
 
 The grid follows the thread.  Every ``remap_every`` accepted steps the spectral tails of the
 displacement fields are compared with ``space_tol``; above it the axial map is rebuilt on the
@@ -42,7 +46,9 @@ from ..runs import RunLog, next_snapshot_time, open_output, progress_bar
 __all__ = ["evolve", "BOUNDARIES", "Run"]
 
 _KIND = "axisymmetric-evolution"
-BOUNDARIES = ("periodic",)
+BOUNDARIES = ("periodic", "paper")
+#: cell ends of each boundary (the end Z = L_cell/2; Z = 0 is a mirror plane in both)
+_ENDS = {"periodic": "mirror", "paper": "clamp"}
 #: Output grids: surface samples on [0, L/2] (current z) and material points (R, Z).
 N_Z_OUT = 129
 R_OUT = np.linspace(0.0, 1.0, 5)
@@ -69,9 +75,10 @@ _DIAG_SPEC = {
 class Run:
     """The discretisation of a run at one moment: cell (map, n, N), dynamics and Newton matrix."""
 
-    def __init__(self, model, Oh, amap: AxialMap, n: int, N: int):
-        self.model, self.Oh = model, float(Oh)
-        self.cell = AxisymmetricCell(model, amap, n, N)
+    def __init__(self, model, Oh, amap: AxialMap, n: int, N: int, ends: str = "mirror", basis: str | None = None):
+        self.model, self.Oh, self.ends = model, float(Oh), ends
+        self.cell = AxisymmetricCell(model, amap, n, N, ends=ends, basis=basis)
+        self.basis = self.cell.basis
         self.dyn = AxisymmetricDynamics(self.cell, Oh)
         self.newton = ReducedNewton(self.dyn.newton_matrix, self.dyn.nu, self.dyn.np_)
         self.n, self.N = int(n), int(N)
@@ -125,8 +132,8 @@ class Run:
         y = d0.filtered(y)
         x = transfer(c0, d0.x_of(y), c1)
         zp = np.zeros(d0.np_)
-        v = transfer(c0, np.concatenate([y[d0.sv], zp]), c1)[: d1.nu]
-        a = transfer(c0, np.concatenate([y[d0.sa], zp]), c1)[: d1.nu]
+        v = transfer(c0, np.concatenate([y[d0.sv], zp]), c1, rates=True)[: d1.nu]
+        a = transfer(c0, np.concatenate([y[d0.sa], zp]), c1, rates=True)[: d1.nu]
         out = np.zeros(d1.n)
         out[d1.su], out[d1.sp], out[d1.sv], out[d1.sa] = x[: d1.nu], x[d1.nu:], v, a
         return other.project(out)
@@ -178,7 +185,7 @@ def _snapshot_fields():
             "p": ((len(R_OUT), N_ZM_OUT), "mu", "pressure at the material points")}
 
 
-def _initial_run(model, Oh, L, n, N, amplitude, mode, seed, space_tol, N_max):
+def _initial_run(model, Oh, L, n, N, amplitude, mode, seed, space_tol, N_max, ends="mirror", basis=None):
     """The first discretisation and state: the perturbation (fixed by the N asked for) on a uniform
     map whose N is raised until the state's axial tail is within REMAP_MARGIN space_tol.
 
@@ -187,7 +194,7 @@ def _initial_run(model, Oh, L, n, N, amplitude, mode, seed, space_tol, N_max):
     9e-3 (N = 64 gives 3e-9), and the run ended 'cannot follow the thread' at N_max."""
     a, coef = _perturbation(N, amplitude, mode, seed)
     while True:
-        run = Run(model, Oh, AxialMap.uniform(L), n, N)
+        run = Run(model, Oh, AxialMap.uniform(L), n, N, ends, basis)
         y = _initial_state(run, a, coef)
         tail = run.tails(y)["axial"]
         if tail <= REMAP_MARGIN * space_tol:
@@ -219,6 +226,8 @@ def _perturbation(N, amplitude, mode, seed):
 def _initial_state(run: Run, a, coef):
     y = run.dyn.perturbed_state(a, coef)
     try:
+        if run.basis != "fourier":  # J = 1 to the truncation error only on the polynomial grid
+            y = run.project(y)
         run.dyn.diagnostics(y)
     except AdmissibilityError as exc:  # e.g. a large amplitude beyond a Gent law's locking stretch
         raise AdmissibilityError(f"amplitude={a!r}: the initial state leaves the material's domain ({exc})") from None
@@ -273,7 +282,7 @@ def _attempt(run: Run, amap, N: int, y, why: list):
     reason appended to ``why`` -- where the map folds at the nodes of this N or the transferred
     state leaves the material's domain."""
     try:
-        cand = Run(run.model, run.Oh, amap, run.n, N)
+        cand = Run(run.model, run.Oh, amap, run.n, N, run.ends, run.basis)
     except ValueError as exc:  # a map that folds at the nodes of this N
         why.append(f"the map is not usable with N = {N} ({exc})")
         return None
@@ -383,13 +392,14 @@ def _peek_checkpoint(path):
         c = f[name]
         grid = np.array(c["grid"], dtype=np.int64)
         nmap = int(c["map"].shape[0])
+        has_basis = "basis" in f.attrs
     except (KeyError, OSError, ValueError, TypeError) as exc:
         raise CheckpointError(f"{path}: holds no readable checkpoint ({exc})") from None
     finally:
         f.close()
     if grid.shape != (2,):
         raise CheckpointError(f"{path}: checkpoint grid has shape {grid.shape}, expected (2,)")
-    return int(grid[0]), int(grid[1]), nmap
+    return int(grid[0]), int(grid[1]), nmap, has_basis
 
 
 def _alias(name, value, alias, alias_value, default):
@@ -399,7 +409,8 @@ def _alias(name, value, alias, alias_value, default):
     return default if value is None and alias_value is None else (value if value is not None else alias_value)
 
 
-def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="periodic", amplitude=0.01, mode=1, seed=None, restart=None,
+def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="periodic", basis=None, amplitude=0.01,
+           mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
            checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-3,
            space_tol=1e-6, remap_every=1, N_max=256, progress=None) -> AxisymmetricEvolution:
@@ -420,9 +431,16 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         cell; N grows when the axial tail demands it.
     n_r, n_z : int, optional
         The same as ``n`` and ``N`` (the names of the paper's grid, radial x axial points).
-    boundary : {"periodic"}
-        A thread periodic in z with mirror planes at z = 0 and z = L/2.  (The paper's Fig. 1
-        set-up, "paper", is not available for the full model yet: a ValueError.)
+    boundary : {"periodic", "paper"}
+        "periodic": a thread periodic in z with mirror planes at z = 0 and z = L/2 (Fourier in
+        the axial coordinate).  "paper": the paper's Fig. 1 set-up, the domain -L <= z <= L,
+        symmetric about z = 0 and clamped at z = +-L (no slip, h = h0), computed on [0, L] with
+        a Legendre-Gauss-Lobatto basis; diagnostics are over the whole domain (volume 2L).  The
+        axial basis is global (dense matrices): runs are practical up to L of a few fastest
+        wavelengths (see docs/axisymmetric-dynamics.md); L = 100 at alpha = 50 is not.
+    basis : {None, "fourier", "lobatto"}
+        Axial basis (None: Fourier for "periodic", Lobatto for "paper"; the Fourier basis cannot
+        carry the clamp).  "lobatto" on a periodic cell is an independent check of a Fourier run.
     amplitude, mode, seed : float, int or None, int or None
         Initial state at rest, exactly incompressible: :math:`r = R\rho(Z)`,
         :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)`, so
@@ -475,8 +493,13 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     Oh = check_Oh(Oh)
     L = check_range("length", length, 0.0)
     if boundary not in BOUNDARIES:
-        raise ValueError(f"boundary={boundary!r}: the full axisymmetric model supports {BOUNDARIES} (the paper's "
-                         "Fig. 1 set-up 'paper' is available for the slender model only)")
+        raise ValueError(f"boundary={boundary!r}: the full axisymmetric model supports {BOUNDARIES}")
+    ends = _ENDS[boundary]
+    basis = basis or ("fourier" if ends == "mirror" else "lobatto")
+    if basis not in ("fourier", "lobatto") or (basis == "fourier" and ends != "mirror"):
+        raise ValueError(f"basis={basis!r}: the axial basis is 'fourier' (periodic only) or 'lobatto'")
+    # the cell: one period (Z = 0..L/2 computed), or the clamped domain -L..L (Z = 0..L computed)
+    Lc = L if boundary == "periodic" else 2 * L
     n = check_integer("n", _alias("n", n, "n_r", n_r, 8), 4, "radial nodes", 40)
     N = check_integer("N", _alias("N", N, "n_z", n_z, 32), 16, "axial nodes", 1024)
     N_max = check_integer("N_max", N_max, N, "largest axial grid", 2048)
@@ -501,7 +524,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         check_range("snapshot_dt", snapshot_dt, 0.0)
     settings = {"rtol": float(rtol), "atol": float(atol), "dt_fixed": float(dt or 0.0), "newton_tol": float(newton_tol),
                 "space_tol": float(space_tol), "remap_every": int(remap_every)}
-    params = {"alpha": float(model.alpha), "Oh": float(Oh), "length": L, "n": n, "N": N, "boundary": boundary}
+    params = {"alpha": float(model.alpha), "Oh": float(Oh), "length": L, "n": n, "N": N, "boundary": boundary,
+              "basis": basis}
 
     t0_wall = time.perf_counter()
     fields = _snapshot_fields()
@@ -509,10 +533,12 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     prior_snaps: list = []
     remaps: list = []
     if restart is not None:
-        nn, NN, nmap = _peek_checkpoint(restart)
-        probe = Run(model, Oh, AxialMap.uniform(L), nn, NN)
+        nn, NN, nmap, has_basis = _peek_checkpoint(restart)
+        # files of versions before the Lobatto basis hold no "basis": they are Fourier runs
+        want = params if has_basis or basis != "fourier" else {k: v for k, v in params.items() if k != "basis"}
+        probe = Run(model, Oh, AxialMap.uniform(Lc), nn, NN, ends, basis)
         ntot = probe.dyn.n
-        ck = read_checkpoint(restart, _KIND, want=params, material=model.material,
+        ck = read_checkpoint(restart, _KIND, want=want, material=model.material,
                              shapes={"y": ((ntot,), float), "y_prev": ((ntot,), float), "y_jac": ((ntot,), float),
                                      "tinfo": ((4,), float), "iinfo": ((5,), np.int64), "grid": ((2,), np.int64),
                                      "map": ((nmap,), float)}, snapshot_fields=fields)
@@ -522,7 +548,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
             if kk in extra and float(extra[kk]) != float(v):
                 raise CheckpointError(f"{restart}: checkpoint was written with {kk}={extra[kk]!r}, this run has {v!r}")
         try:
-            run = Run(model, Oh, AxialMap(L, a["map"]), nn, NN)
+            run = Run(model, Oh, AxialMap(Lc, a["map"]), nn, NN, ends, basis)
         except ValueError as exc:
             raise CheckpointError(f"{restart}: checkpoint map is not a valid axial map ({exc})") from None
         yn, ym1, yJ, tinfo, iinfo = a["y"], a["y_prev"], a["y_jac"], a["tinfo"], a["iinfo"]
@@ -534,7 +560,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         remaps = json.loads(extra.get("remaps", "[]"))
         next_snap = float(extra.get("next_snapshot", np.inf))
     else:
-        run, yn = _initial_run(model, Oh, L, n, N, amplitude, mode, seed, float(space_tol), N_max)
+        run, yn = _initial_run(model, Oh, Lc, n, N, amplitude, mode, seed, float(space_tol), N_max, ends, basis)
         ym1, yJ = yn.copy(), yn.copy()
         tinfo = np.array([0.0, 0.0, float(dt0) if dt is None else float(dt), 0.0])
         iinfo = np.zeros(5, dtype=np.int64)
@@ -543,10 +569,10 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
 
     ef = open_output(output, restart=restart, overwrite=overwrite, kind=_KIND, material=model.material,
                      params={**params, **settings},
-                     grids={"z_out": (np.linspace(0.0, L / 2, N_Z_OUT), "h0",
+                     grids={"z_out": (np.linspace(0.0, Lc / 2, N_Z_OUT), "h0",
                                       "current axial positions of the surface samples (half cell)"),
                             "R_out": (R_OUT, "h0", "material radii of the field samples"),
-                            "Z_out": (np.linspace(0.0, L / 2, N_ZM_OUT), "h0",
+                            "Z_out": (np.linspace(0.0, Lc / 2, N_ZM_OUT), "h0",
                                       "material axial coordinates of the field samples")},
                      fields=fields, diagnostics=_DIAG_SPEC, prior_diag=prior_diag, prior_snaps=prior_snaps)
     log = RunLog(ef, progress_bar(progress, t_end, f"evolve (full) alpha={model.alpha:g} Oh={Oh:g}"),
@@ -630,8 +656,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     st = list(prior_snaps) + list(log.snaps)
     col = {k: diag[:, i].copy() for i, k in enumerate(DIAG_NAMES)}
     return AxisymmetricEvolution(
-        z_out=np.linspace(0.0, L / 2, N_Z_OUT), h=st[-1][1]["h"], R_out=R_OUT.copy(),
-        Z_out=np.linspace(0.0, L / 2, N_ZM_OUT), t=col["t"], free_energy=col["free_energy"], kinetic=col["kinetic"],
+        z_out=np.linspace(0.0, Lc / 2, N_Z_OUT), h=st[-1][1]["h"], R_out=R_OUT.copy(),
+        Z_out=np.linspace(0.0, Lc / 2, N_ZM_OUT), t=col["t"], free_energy=col["free_energy"], kinetic=col["kinetic"],
         dissipation=col["dissipation"], volume=col["volume"], vmax=col["vmax"], r_min=col["r_min"],
         r_max=col["r_max"], dt=col["dt"], snapshot_t=np.array([s[0] for s in st]),
         snapshot_h=np.array([s[1]["h"] for s in st]), snapshot_r=np.array([s[1]["r"] for s in st]),
