@@ -531,6 +531,7 @@ def test_lobatto_basis_reproduces_the_fourier_run_of_a_periodic_cell(nh10, tmp_p
     assert abs(lob.final_r_max - fourier.final_r_max) < 1e-9
     assert abs(lob.final_r_min - fourier.final_r_min) < 1e-9
     assert np.abs(lob.h - fourier.h).max() < 1e-9
+    assert ce.read_result(tmp_path / "lob.h5").params["basis"] == "lobatto"
     part = nh10.evolve(basis="lobatto", output=tmp_path / "part.h5", max_steps=27, **kw)
     assert part.status == "max_steps"
     res = nh10.evolve(basis="lobatto", output=tmp_path / "part.h5", restart=tmp_path / "part.h5", **kw)
@@ -560,3 +561,16 @@ def test_paper_boundary_rebuilds_its_map_with_nodes_gathered_at_the_clamp(nh10):
     plain = AxialMap.from_shape(SurfaceShape(run.cell, x))  # the periodic monitor alone
     dZ = map_from_state(run.cell, x).dZ(np.pi)
     assert dZ < 0.3 * plain.dZ(np.pi)  # nodes gathered at the clamp
+
+
+@pytest.mark.parametrize("amplitude", [0.45, 0.6, 0.9])
+def test_paper_boundary_amplitude_keeps_its_meaning(nh10, amplitude):
+    """The completed mode of the clamped domain is scaled to max |p| = 1: any amplitude < 1 gives a
+    valid state with max h^2 = 1/(1 - a) at most (found by a review: mode 1 + its completion reached
+    p = 2, and amplitude 0.6 escaped as a bare FloatingPointError)."""
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
+
+    run = Run(nh10, 1.0, AxialMap.uniform(20.0), 6, 64, "clamp")
+    y = _initial_state(run, *_perturbation(64, amplitude, 1, None))
+    h = run.dyn.surface_radius(y, np.linspace(0.0, np.pi, 201))
+    assert h.max() ** 2 <= 1.0 / (1.0 - amplitude) * (1 + 1e-6) and h[-1] == pytest.approx(1.0, abs=1e-14)

@@ -398,8 +398,10 @@ class AxisymmetricDynamics:
 
         A clamped cell (``ends="clamp"``) needs :math:`p = 0` at the clamp (r = R there): the mode
         :math:`\cos((K+1)s)` above the highest one given is added with the coefficient that makes
-        :math:`p(\pi) = 0` (the mean stays zero).  On its polynomial grid the discrete J is 1 only to
-        the grid's truncation error: the caller projects the state onto the constraint."""
+        :math:`p(\pi) = 0` (the mean stays zero), and p is scaled back to max |p| = 1 (so that
+        ``amplitude < 1`` keeps :math:`h^2 = 1/(1 - a p)` finite: mode 1 alone would reach 2).  On
+        its polynomial grid the discrete J is 1 only to the grid's truncation error: the caller
+        projects the state onto the constraint."""
         c = self.cell
         L = c.L
         if np.ptp(c.dZk) > 1e-12 * np.max(c.dZk):
@@ -410,6 +412,8 @@ class AxisymmetricDynamics:
             K = len(cm)
             end = float(np.sum(cm * (-1.0) ** np.arange(1, K + 1)))
             cm = np.append(cm, end * (-1.0) ** K)
+            ss = np.linspace(0.0, np.pi, 2001)
+            cm = cm / max(np.max(np.abs(np.cos(np.outer(ss, np.arange(1, K + 2))) @ cm)), 1e-300)
         m = np.arange(1, len(cm) + 1)
         g = c.grid
         s = g.s

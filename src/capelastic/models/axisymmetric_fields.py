@@ -164,6 +164,8 @@ def diagnostics(cell, x) -> dict:
     """All derived quantities of the state ``x`` (see the module docstring), with the arrays of
     T and K along the cell at the surface nodes (and the neck plane)."""
     g = cell.grid
+    if cell.ends != "mirror":
+        raise ValueError(f"diagnostics() is for periodic states (both ends mirror planes), not ends={cell.ends!r}")
     out = {}
     fs = FieldEvaluator(cell, x, t=[1.0])
     ends = np.array([[0.0, np.pi]])

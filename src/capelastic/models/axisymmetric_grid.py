@@ -135,7 +135,8 @@ def periodic_bump(L: float, zj: float, w: float, A: float = 10.0):
     return lambda z: A * (P(2 * np.pi * z / L - thj) + P(2 * np.pi * z / L + thj)) * (1 - rho) / (1 + rho)
 
 
-#: Height of the monitor's bump at a clamped end (``AxialMap.from_shape(end_width=...)``).
+#: Height parameter of the monitor's bump at a clamped end (``AxialMap.from_shape(end_width=...)``);
+#: on the end plane the bump and its mirror image coincide, so the bump's height there is 2 x 10.
 END_BUMP = 10.0
 
 

@@ -128,6 +128,8 @@ class AxisymmetricEvolution(Result):
                                snapshots=("h", "r", "z", "p"), grids=("z_out", "R_out", "Z_out"),
                                attrs=("remaps",))
         d, snaps, gr, params = rec["diag"], rec["snaps"], rec["grids"], rec["params"]
+        basis = f.attrs.get("basis", "fourier")  # files of earlier versions: Fourier runs
+        params["basis"] = basis.decode() if isinstance(basis, bytes) else str(basis)
         try:
             est = float(f.attrs.get("error_estimate", np.nan))
             tol = float(f.attrs["space_tol"])

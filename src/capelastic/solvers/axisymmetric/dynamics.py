@@ -154,7 +154,7 @@ class Run:
             MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
             y[d.su] -= MiGt @ np.linalg.solve(G @ MiGt, g)
         else:
-            raise ConvergenceError(f"projection onto J = 1 after a transfer did not converge (|J - 1| = "
+            raise ConvergenceError(f"projection onto J = 1 (initial state or transfer) did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
         x = d.x_of(y)
         G = c.constraint_jacobian(x)
@@ -445,7 +445,9 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         Initial state at rest, exactly incompressible: :math:`r = R\rho(Z)`,
         :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)`, so
         :math:`h^2 = 1 + a\,p + O(a^2)`: ``mode=k`` :math:`p = \cos(2\pi kZ/L)`; ``mode=None`` a
-        random mirror-symmetric smooth :math:`p` (``seed``), max |p| = 1.
+        random mirror-symmetric smooth :math:`p` (``seed``), max |p| = 1.  On the paper's domain
+        the cell's period is 2L, so mode k is :math:`\cos(\pi kZ/L)`, completed by the next mode
+        so that p = 0 at the clamp, and scaled to max |p| = 1.
     restart : path, optional
         Resume from the checkpoint of this file (bit for bit).
     t_end, steady_tol : float

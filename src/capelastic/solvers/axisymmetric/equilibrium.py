@@ -236,12 +236,17 @@ def periodic_state(model, period: float, *, n: int = 12, N="auto", tol: float = 
         if est <= tol:
             break
         # refine where the spectrum is not resolved: N while the axial tail is above the
-        # estimate, otherwise n (measured at alpha >= 50 with N = "auto": the spreads are radial)
+        # estimate, otherwise n (measured at alpha >= 50 with N = "auto": the spreads are radial);
+        # both where both tails are within 10x of it -- found by a property test: alpha = 38 on a
+        # long period (4 L*), tails 3.7e-7 (axial) and 5.9e-7 (radial) at an estimate of 4.3e-7:
+        # n alone went 12 -> 16 with the estimate rising to 5.2e-7, where N = 160 gives 1.2e-10
         tails = resolution_tails(cell, x)
         history[-1]["tails"] = tails
         larger = [m for m in AUTO_N if m > cell.grid.N]
         if tails["axial"] > est and larger:
             nn, NN = cell.radial.n, larger[0]
+        elif larger and min(tails["axial"], tails["radial"]) > 0.1 * est:
+            nn, NN = cell.radial.n + 2, larger[0]
         else:
             nn, NN = cell.radial.n + 2, cell.grid.N
         cell, x = _level(model, amap, nn, NN, cell, x, history)
