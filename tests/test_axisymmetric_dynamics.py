@@ -309,7 +309,7 @@ def test_cli_evolve_axisymmetric(tmp_path, capsys):
     back = ce.read_result(out)
     assert d["status"] == "t_end" and d["r_max"] == back.final_r_max and d["volume_drift"] < 1e-10
     assert main(["evolve", "--model", "axisymmetric", "--alpha", "10", "--Oh", "1", "--boundary", "paper", "--length",
-                 "10", "--n", "6", "--N", "16", "--mode", "2", "--amplitude", "0.05", "--t-end", "1", "-o",
+                 "10", "--n", "6", "--N", "16", "--mode", "2", "--amplitude", "0.05", "--t-end", "1", "--basis", "lobatto", "-o",
                  str(tmp_path / "p.h5"), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["status"] == "t_end" and d["volume_drift"] < 1e-10

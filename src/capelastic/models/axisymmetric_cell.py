@@ -195,8 +195,11 @@ class AxisymmetricCell:
 
     Notes
     -----
-    Unknown vector ``x = [b.ravel(), w.ravel(), p.ravel()]``, ``b`` of shape (n-1, N+1) (radial
-    node, s node), ``w`` (n, N) (s nodes 1..N), ``p`` (n-1, N+1-p_cut) (radial node, cosine mode).
+    Unknown vector ``x = [b.ravel(), w.ravel(), p.ravel()]``, ``b`` of shape (n-1, len(even_nodes))
+    (radial node, s node of the grid's b unknowns: all N + 1 nodes on the Fourier grid, all but the
+    clamped one on a clamped Lobatto grid), ``w`` (n, len(odd_nodes)) (Fourier: s nodes 1..N;
+    Lobatto: 1..N-1), ``p`` (n-1, number of nodes - p_cut) (radial node, axial pressure mode:
+    cosines or Legendre polynomials).
     """
 
     def __init__(self, model, amap: AxialMap, n: int, N: int, p_cut: int = 2, ends: str = "mirror",
@@ -609,7 +612,7 @@ class AxisymmetricCell:
         return self.pack(b, w, p)
 
     def pressure_nodal(self, x) -> np.ndarray:
-        """Pressure at (radial pressure nodes, all s nodes), shape (n - 1, N + 1)."""
+        """Pressure at (radial pressure nodes, all s nodes), shape (n - 1, number of s nodes)."""
         return self.unpack(x)["p"] @ self.Cp.T
 
     def pressure_modes(self, p_nodal) -> np.ndarray:

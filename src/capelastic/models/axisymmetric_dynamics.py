@@ -120,7 +120,8 @@ class AxisymmetricDynamics:
         self.cwz = self.cw[:, cell.grid.odd_nodes]
         nb, nw = cell.sizes["b"], cell.sizes["w"]
         Nb, Nw = cell.shapes["b"][1], cell.shapes["w"][1]
-        # indices of the per-s-node radial blocks in u (b: (i, k) -> i Nb + k; w: nb + i Nw + k - 1)
+        # indices of the per-s-node radial blocks in u (b: (i, k) -> i Nb + k; w: nb + i Nw + k, k
+        # counting the grid's w nodes)
         self._ib = [np.arange(cell.shapes["b"][0]) * Nb + k for k in range(Nb)]
         self._iw = [nb + np.arange(cell.shapes["w"][0]) * Nw + k for k in range(Nw)]
         self.nb, self.nw = nb, nw

@@ -90,7 +90,7 @@ class LobattoGrid:
             raise ValueError(f"right={right!r}: the end s = pi is one of {RIGHT_ENDS}")
         self.N, self.right = N, right
         x, w, D = lobatto_nodes(N)
-        self.x = x
+        self.x = x.copy()  # the cached nodes stay untouched
         self.s = np.pi * (x + 1) / 2
         self.s[0], self.s[-1] = 0.0, np.pi
         self.weights = w * (np.pi / 2)

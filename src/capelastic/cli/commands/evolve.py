@@ -22,6 +22,8 @@ def add_arguments(p):
                    "(default 1e-6)")
     p.add_argument("--boundary", choices=["periodic", "paper"], default="periodic",
                    help="periodic cell (default) or the paper's Fig. 1 domain -L..L, clamped at z = +-L")
+    p.add_argument("--basis", choices=["fourier", "lobatto"], default=None,
+                   help="axisymmetric: axial basis (default Fourier for periodic, Lobatto for paper)")
     p.add_argument("--amplitude", type=float, default=0.01, help="relative perturbation of h^2 (default 0.01)")
     p.add_argument("--mode", type=int, default=None, help="single perturbation mode k (default: random)")
     p.add_argument("--seed", type=int, default=None, help="seed of the random perturbation")
@@ -55,7 +57,7 @@ def run(args):
         m = AxisymmetricModel(mat, args.alpha)
         length = args.length if args.length is not None else m.fastest_mode(args.Oh).wavelength
         r = m.evolve(Oh=args.Oh, length=length, n=8 if args.n is None else args.n, N=args.N, space_tol=args.space_tol,
-                     boundary=args.boundary,
+                     boundary=args.boundary, basis=args.basis,
                      steady_tol=1e-7 if args.steady_tol is None else args.steady_tol,
                      checkpoint_every=100 if args.checkpoint_every is None else args.checkpoint_every, **common)
         d = r.to_dict()
@@ -65,6 +67,8 @@ def run(args):
                 f"energy = {d['energy']:.10g}, volume drift = {d['volume_drift']:.3g}\noutput: {d['path']}")
         emit(args, d, text)
         return 0
+    if args.basis is not None:
+        raise ValueError(f"--basis={args.basis!r}: the slender model has no axial basis to choose")
     m = SlenderModel(mat, args.alpha, prestretch=args.prestretch)
     length = args.length
     if length is None:

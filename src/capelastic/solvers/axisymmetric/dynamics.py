@@ -61,7 +61,7 @@ REMAP_MARGIN = 0.5
 _DIAG_SPEC = {
     "t": ("sqrt(rho h0^3/gamma)", "time after each accepted step"),
     "dt": ("sqrt(rho h0^3/gamma)", "step size"),
-    "volume": ("pi h0^3", "volume per period (L for the cylinder)"),
+    "volume": ("pi h0^3", "volume per period (L for the cylinder; 2L, the whole domain -L..L, for 'paper')"),
     "free_energy": ("pi gamma h0^2", "surface + elastic energy per period (discrete)"),
     "kinetic": ("pi gamma h0^2", "kinetic energy per period"),
     "dissipation": ("pi gamma h0^2/time", "viscous dissipation rate 2 Oh int D:D per period"),
