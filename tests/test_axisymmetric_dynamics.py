@@ -40,10 +40,12 @@ def small(nh10):
     return AxisymmetricDynamics(cell, 0.7)
 
 
-@pytest.fixture(scope="module", params=["mirror", "clamp"])
+@pytest.fixture(scope="module", params=["mirror", "clamp", "none"])
 def both_ends(request, nh10):
-    """The periodic half cell (Fourier) and the clamped one of the paper's domain (Lobatto)."""
-    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, 20, ends=request.param)
+    """The periodic half cell (Fourier), the clamped one of the paper's domain (Lobatto) and the
+    full period without mirror planes (full Fourier)."""
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, 14 if request.param == "none" else 20,
+                            ends=request.param)
     return AxisymmetricDynamics(cell, 0.7)
 
 
@@ -76,6 +78,7 @@ def test_power_of_inertia_and_viscous_forces(both_ends):
     """v . (Lagrange terms of T) = dT/dt along (u + t v, v + t a), and v . (viscous force) = 2 R
     (the dissipation rate): the identities behind the discrete energy law."""
     dyn = both_ends
+    rep = 2 * np.pi / dyn.cell.grid.span  # copies of the computed interval per period
     rng = np.random.default_rng(2)
     y = _random_state(dyn, rng)
     u, v, a, _ = dyn.split(y)
@@ -83,12 +86,12 @@ def test_power_of_inertia_and_viscous_forces(both_ends):
     def T(uu, vv):
         yy = y.copy()
         yy[dyn.su], yy[dyn.sv] = uu, vv
-        return dyn.diagnostics(yy)[2] * dyn.alpha / 4  # back to the half cell, mu h0^3
+        return dyn.diagnostics(yy)[2] * dyn.alpha / (2 * rep)  # back to the computed interval, mu h0^3
 
     e = 1e-5
     dT = (T(u + e * v, v + e * a) - T(u - e * v, v - e * a)) / (2 * e)
     assert v @ dyn.inertia(u, v, a) == pytest.approx(dT, rel=1e-8)
-    diss_half = dyn.diagnostics(y)[3] * dyn.alpha / 4
+    diss_half = dyn.diagnostics(y)[3] * dyn.alpha / (2 * rep)
     assert v @ dyn.viscous(u, v) == pytest.approx(diss_half, rel=1e-12)
 
 
@@ -314,6 +317,8 @@ def test_cli_evolve_axisymmetric(tmp_path, capsys):
     d = json.loads(capsys.readouterr().out)
     assert d["status"] == "t_end" and d["volume_drift"] < 1e-10
     assert ce.read_result(tmp_path / "p.h5").params["boundary"] == "paper"
+    assert main(argv[:-3] + ["--full-period", "-o", str(tmp_path / "f.h5"), "--json"]) == 0
+    assert ce.read_result(tmp_path / "f.h5").params["symmetric"] is False
 
 
 def test_damaged_evolution_files_are_refused(nh10, tmp_path):
@@ -493,8 +498,8 @@ def test_clamped_cell_state_is_incompressible_and_clamped(nh10):
     from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
 
     run = Run(nh10, 1.0, AxialMap.uniform(20.0), 6, 24, "clamp")
-    a, coef = _perturbation(24, 0.1, None, 3)
-    y = _initial_state(run, a, coef)
+    a, coef, phases = _perturbation(24, 0.1, None, 3)
+    y = _initial_state(run, a, coef, phases)
     dyn = run.dyn
     assert np.abs(dyn.momentum(y)[1]).max() < 1e-13
     assert dyn.diagnostics(y)[0] == pytest.approx(20.0, rel=1e-13)
@@ -574,3 +579,81 @@ def test_paper_boundary_amplitude_keeps_its_meaning(nh10, amplitude):
     y = _initial_state(run, *_perturbation(64, amplitude, 1, None))
     h = run.dyn.surface_radius(y, np.linspace(0.0, np.pi, 201))
     assert h.max() ** 2 <= 1.0 / (1.0 - amplitude) * (1 + 1e-6) and h[-1] == pytest.approx(1.0, abs=1e-14)
+
+
+# --------------------------------------------------------------------------- the full period (no mirror plane)
+_FULL_KW = dict(Oh=1.0, length=14.0, n=6, N=24, amplitude=0.1, mode=1, t_end=3.0, steady_tol=0.0, dt=0.05,
+                space_tol=1e3)
+
+
+def test_translation_invariance_of_the_discrete_forces(nh10):
+    """On the full period the discrete energy, the viscous force and the kinetic terms are invariant
+    under an axial translation w -> w + c: the forces sum to zero along it (the momentum law)."""
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, 14, ends="none")
+    dyn = AxisymmetricDynamics(cell, 0.7)
+    rng = np.random.default_rng(5)
+    y = dyn.perturbed_state(0.2, [1.0, 0.3], phases=[0.4, 2.0])
+    y[dyn.su] += 1e-3 * rng.standard_normal(dyn.nu)
+    y[dyn.sv] = 1e-2 * rng.standard_normal(dyn.nu)
+    u, v, a, p = dyn.split(y)
+    T = np.zeros(dyn.nu)
+    T[dyn.nb:] = 1.0  # w -> w + 1 at every node
+    R = cell.residual(np.concatenate([u, p]))[: dyn.nu]
+    scale = np.abs(R).sum()
+    assert abs(T @ R) < 1e-12 * scale
+    assert abs(T @ dyn.viscous(u, v)) < 1e-12 * np.abs(dyn.viscous(u, v)).sum()
+    # the inertia rows along T are d/dt of the axial momentum (the a-part; the b-terms are orthogonal)
+    assert T @ dyn.inertia(u, v, a) == pytest.approx(dyn.axial_momentum(np.concatenate([u, a, a, p])), rel=1e-12)
+
+
+def test_full_period_symmetric_start_equals_the_half_cell_and_stays_symmetric(nh10):
+    """A mirror-symmetric start on the whole period (no symmetry imposed) stays symmetric to rounding
+    and follows the half cell's run (symmetry imposed) to 1e-12."""
+    half = nh10.evolve(**_FULL_KW)
+    full = nh10.evolve(symmetric=False, **_FULL_KW)
+    assert full.z_out[-1] == pytest.approx(14.0) and half.z_out[-1] == pytest.approx(7.0)
+    assert abs(full.final_r_min - half.final_r_min) < 1e-12 and abs(full.final_r_max - half.final_r_max) < 1e-12
+    assert np.abs(full.h - full.h[::-1]).max() < 1e-12  # h(z) = h(L - z)
+    assert np.abs(full.volume - 14.0).max() < 1e-12 * 14.0
+
+
+def test_full_period_random_start_conserves_momentum(nh10, monkeypatch, tmp_path):
+    """A random start without mirror symmetry (random phases): the axial momentum stays zero to
+    rounding at every step (it is not zero by construction here), the volume stays L, the energy
+    decays, and the state is really not symmetric; N is raised on the uniform map as needed."""
+    from capelastic.solvers.axisymmetric import dynamics as D
+
+    mom = []
+    orig = D.Run.tails
+
+    def spy(self, y):
+        mom.append(self.dyn.axial_momentum(y))
+        return orig(self, y)
+
+    monkeypatch.setattr(D.Run, "tails", spy)
+    r = nh10.evolve(symmetric=False, output=tmp_path / "full.h5",
+                    **dict(_FULL_KW, mode=None, seed=4, amplitude=0.2, t_end=10.0, space_tol=1e-6))
+    assert len(mom) > 100 and np.abs(mom).max() < 1e-12
+    assert np.abs(r.volume - 14.0).max() < 1e-12 * 14.0
+    E = r.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max())
+    assert np.abs(r.h - r.h[::-1]).max() > 1e-2  # not mirror-symmetric about z = L/2
+    assert r.stats["final_grid"][1] > 24 and r.remaps and r.params["symmetric"] is False
+    assert all(rec["map_kept"] for rec in r.remaps)  # the uniform map, N raised
+    back = ce.read_result(tmp_path / "full.h5")
+    assert back.params["symmetric"] is False and np.array_equal(back.h, r.h)
+    kw = dict(_FULL_KW, mode=None, seed=4, amplitude=0.2, t_end=10.0, space_tol=1e-6)
+    part = nh10.evolve(symmetric=False, output=tmp_path / "part.h5", max_steps=77, **kw)
+    assert part.status == "max_steps"
+    res = nh10.evolve(symmetric=False, output=tmp_path / "part.h5", restart=tmp_path / "part.h5", **kw)
+    assert np.array_equal(res.r_max, r.r_max) and np.array_equal(res.h, r.h)  # resumed bit for bit
+    with pytest.raises(ce.CheckpointError, match="symmetric"):
+        nh10.evolve(output=tmp_path / "part.h5", restart=tmp_path / "part.h5", **kw)
+
+
+@pytest.mark.parametrize("kw,match", [(dict(symmetric=False, boundary="paper"), "symmetric"),
+                                      (dict(symmetric=False, basis="lobatto"), "basis"),
+                                      (dict(symmetric="no"), "symmetric")])
+def test_full_period_bad_input(nh10, kw, match):
+    with pytest.raises(ValueError, match=match):
+        nh10.evolve(**dict(_FULL_KW, **kw))

@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..numerics.fourier import MirrorGrid
+from ..numerics.fourier import MirrorGrid, PeriodicGrid
 from .axisymmetric_grid import AxialMap, RadialBasis
 
 __all__ = ["AxisymmetricCell", "kinematics", "jacobian_det", "surface_density", "surface_coefficient"]
@@ -186,9 +186,11 @@ class AxisymmetricCell:
     p_cut : int
         Top axial modes without a pressure partner (2 on the target grid; 0 on coarse levels,
         where the pressure is only a starting value).
-    ends : {"mirror", "clamp"}
+    ends : {"mirror", "clamp", "none"}
         The end s = pi (Z = L/2): a mirror plane, or the paper's clamped end (``1Dbasic``: r = R,
-        z = Z there).  The end s = 0 is always a mirror plane.
+        z = Z there); the end s = 0 is then a mirror plane.  "none": the whole period
+        0 <= Z < L on the full-period Fourier grid (:class:`~capelastic.numerics.fourier.PeriodicGrid`),
+        no symmetry assumed.
     basis : {"fourier", "lobatto"}
         Axial basis: the mirror-folded Fourier grid (both ends mirror planes; the default for
         periodic threads) or the Legendre-Gauss-Lobatto grid (any ``ends``; "clamp" needs it).
@@ -215,17 +217,22 @@ class AxisymmetricCell:
         self.alpha = float(model.alpha)
         self.map = amap
         self.L = amap.L
-        basis = basis or ("fourier" if ends == "mirror" else "lobatto")
-        if ends not in ("mirror", "clamp"):
-            raise ValueError(f"ends={ends!r}: the end Z = L/2 of the cell is 'mirror' or 'clamp'")
+        basis = basis or ("lobatto" if ends == "clamp" else "fourier")
+        if ends not in ("mirror", "clamp", "none"):
+            raise ValueError(f"ends={ends!r}: the end Z = L/2 of the cell is 'mirror' or 'clamp' (or 'none': the "
+                             "whole period, no mirror plane)")
         if basis == "fourier" and ends == "mirror":
             self.grid = g = MirrorGrid(N)
+        elif basis == "fourier" and ends == "none":
+            self.grid = g = PeriodicGrid(N)
         elif basis == "lobatto":
             self.grid = g = LobattoGrid(N, right=ends)
         else:
             raise ValueError(f"basis={basis!r} with ends={ends!r}: the Fourier basis has mirror ends only; "
                              "use basis='lobatto'")
         self.ends, self.basis = ends, basis
+        #: the reference coordinate at the end of the computed interval (L/2, or L for ends="none")
+        self.Z_end = amap.L * g.span / (2 * np.pi)
         self.radial = rb = RadialBasis(n)
         self.p_cut = int(p_cut)
         self.Np = len(g.s) - self.p_cut
@@ -264,7 +271,7 @@ class AxisymmetricCell:
         self.Ap = rb.ops[("p", "p")][0]
         # positive row weights of the constraint (the volume weight of each radial pressure
         # function, the same for every axial mode): the rows then read ~ (a mode of) J - 1
-        self.p_row_weight = np.tile((self.Ap.T @ self.weights["p"]).sum(axis=1, keepdims=True) / np.pi, (1, self.Np))
+        self.p_row_weight = np.tile((self.Ap.T @ self.weights["p"]).sum(axis=1, keepdims=True) / g.span, (1, self.Np))
         self._lumped = None
 
     def __repr__(self):
@@ -283,11 +290,11 @@ class AxisymmetricCell:
 
     def s_of_Z(self, Z, tol: float = 1e-15):
         """Inverse of the discrete map on the half cell (Newton from the nodal interpolant)."""
-        Z = np.clip(np.asarray(Z, dtype=float), 0.0, self.L / 2)
+        Z = np.clip(np.asarray(Z, dtype=float), 0.0, self.Z_end)
         s = np.interp(Z, *self.node_table(self.Zk))
         for _ in range(50):
             ds = (self.Z_of_s(s) - Z) / self.dZ_of_s(s)
-            s = np.clip(s - ds, 0.0, np.pi)
+            s = np.clip(s - ds, 0.0, self.grid.span)
             if np.max(np.abs(ds), initial=0.0) < tol:
                 break
         return s
@@ -296,8 +303,8 @@ class AxisymmetricCell:
         """(values, s) at the nodes and at s = pi (L/2 there: the Fourier grid has no node at pi),
         the table of a monotone interpolation in s."""
         g = self.grid
-        if g.s[-1] < np.pi:
-            return np.append(values_at_nodes, self.L / 2), np.append(g.s, np.pi)
+        if g.s[-1] < g.span:  # the Fourier grids have no node at their end
+            return np.append(values_at_nodes, self.Z_end), np.append(g.s, g.span)
         return np.asarray(values_at_nodes, dtype=float), g.s
 
     # ------------------------------------------------------------------ packing

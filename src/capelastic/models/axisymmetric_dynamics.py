@@ -371,26 +371,34 @@ class AxisymmetricDynamics:
         u, v, a, p = self.split(y)
         x = np.concatenate([u, p])
         parts = c.energy_parts(x)
-        to_full = 4.0 / self.alpha  # half cell, per 2 pi, mu h0^3  ->  period, per pi, gamma h0^2
-        be, vbe, _, vwe, _ = self._kinetic_points(u, v, a)
-        kin = 2.0 * float(np.sum(self.cwb * self.te * vbe**2 / (2 * be)) + np.sum(self.cwz * vwe**2))
-        diss = 8.0 * self.Oh * float(np.sum(self.cw * self.dissipation_points(u, v))) if self.Oh > 0 else 0.0
-        fl = c.unpack(x)
         g = c.grid
-        # volume per period / pi = 2 int_0^pi 2 q z_s ds at t = 1 (q = b there)
+        rep = 2 * np.pi / g.span  # copies of the computed interval per period: 2 (half cell) or 1
+        to_full = 2.0 * rep / self.alpha  # computed interval, per 2 pi, mu h0^3 -> period, per pi, gamma h0^2
+        be, vbe, _, vwe, _ = self._kinetic_points(u, v, a)
+        kin = rep * float(np.sum(self.cwb * self.te * vbe**2 / (2 * be)) + np.sum(self.cwz * vwe**2))
+        diss = 4.0 * rep * self.Oh * float(np.sum(self.cw * self.dissipation_points(u, v))) if self.Oh > 0 else 0.0
+        fl = c.unpack(x)
+        # volume per period / pi = rep int_0^span 2 q z_s ds at t = 1 (q = b there)
         ps = c.primitives(fl, "s")
-        vol = 2.0 * float(np.sum(g.weights * 2 * ps["b"][0] * ps["zs"][0]))
+        vol = rep * float(np.sum(g.weights * 2 * ps["b"][0] * ps["zs"][0]))
         fv = self._fields(v)
         tb = c.radial.t_b[:, None]
         vr = np.sqrt(tb) * np.abs(fv["b"]) / np.sqrt(2 * fl["b"])
         vmax = float(max(np.max(vr), np.max(np.abs(fv["w"]), initial=0.0)))
-        ss = np.linspace(0.0, np.pi, 4 * g.N + 1)
+        ss = np.linspace(0.0, g.span, 4 * g.N + 1)
         r = self.surface_radius(y, ss)
         return np.array([vol, to_full * (parts["elastic"] + parts["surface"]), kin, diss, vmax, float(r.min()),
                          float(r.max())])
 
+    def axial_momentum(self, y) -> float:
+        r"""Total axial momentum of the computed interval, :math:`\alpha\int\dot z\,R\,\mathrm dR\,\mathrm dZ`
+        (per 2 pi, units of the momentum rows): zero by construction on a half cell; conserved on a
+        full-period cell (the discrete energy is invariant under axial translation w -> w + c)."""
+        _, _, _, vwe, _ = self._kinetic_points(*self.split(y)[:3])
+        return float(self.alpha * np.sum(self.cwz * vwe))
+
     # ------------------------------------------------------------------ states
-    def perturbed_state(self, amplitude: float, coefficients) -> np.ndarray:
+    def perturbed_state(self, amplitude: float, coefficients, phases=None) -> np.ndarray:
         r"""An exactly incompressible perturbed cylinder at rest on a *uniform* map:
         :math:`r = R\rho(Z)`, :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)` with
         :math:`p = \sum_m c_m\cos(2\pi m Z/L)` (zero mean: the period stays L), so
@@ -402,7 +410,10 @@ class AxisymmetricDynamics:
         :math:`p(\pi) = 0` (the mean stays zero), and p is scaled back to max |p| = 1 (so that
         ``amplitude < 1`` keeps :math:`h^2 = 1/(1 - a p)` finite: mode 1 alone would reach 2).  On
         its polynomial grid the discrete J is 1 only to the grid's truncation error: the caller
-        projects the state onto the constraint."""
+        projects the state onto the constraint.
+
+        On a full-period cell (``ends="none"``) ``phases`` :math:`\varphi_m` shift the modes,
+        :math:`p = \sum_m c_m\cos(ms + \varphi_m)` (s = 2 pi Z/L): a start without mirror symmetry."""
         c = self.cell
         L = c.L
         if np.ptp(c.dZk) > 1e-12 * np.max(c.dZk):
@@ -418,9 +429,12 @@ class AxisymmetricDynamics:
         m = np.arange(1, len(cm) + 1)
         g = c.grid
         s = g.s
-        pz = np.cos(np.outer(s, m)) @ cm
+        ph = np.zeros(len(cm)) if phases is None else np.asarray(phases, dtype=float)
+        if phases is not None and c.ends != "none":
+            raise ValueError("phases need a full-period cell (ends='none'): a half cell is mirror-symmetric")
+        pz = np.cos(np.outer(s, m) + ph) @ cm
         b = np.tile((1.0 / (2.0 * (1.0 - amplitude * pz)))[g.even_nodes], (c.shapes["b"][0], 1))
-        w = -amplitude * (np.sin(np.outer(s, m)) @ (cm * L / (2 * np.pi * m)))
+        w = -amplitude * ((np.sin(np.outer(s, m) + ph) - np.sin(ph)) @ (cm * L / (2 * np.pi * m)))
         w = np.tile(w[g.odd_nodes], (c.shapes["w"][0], 1))
         x0 = c.uniform_state()
         y = np.zeros(self.n)

@@ -94,7 +94,7 @@ class FieldEvaluator:
         for _ in range(60):
             pr = self.primitives(s)
             ds = (pr["z"] - z0[None, :]) / pr["zs"]
-            s = np.clip(s - ds, 0.0, np.pi)
+            s = np.clip(s - ds, 0.0, cell.grid.span)
             step = float(np.max(np.abs(ds)))
             # converged, or at the rounding floor of z(s) (Newton's steps stop shrinking there;
             # a fixed 1e-14 is out of reach for some grids and would run all 60 iterations)

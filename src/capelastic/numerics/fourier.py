@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["MirrorGrid"]
+__all__ = ["MirrorGrid", "PeriodicGrid"]
 
 
 class MirrorGrid:
@@ -85,6 +85,8 @@ class MirrorGrid:
     kind = "mirror"
     #: no end is clamped: both ends are mirror planes
     clamped = None
+    #: the computational interval [0, span] is half a period
+    span = np.pi
 
     @property
     def even_nodes(self):
@@ -188,3 +190,108 @@ def _trig_series(coefficients, s, derivative: int, first: int):
     for k in range(c.shape[-1] - 1, -1, -1):
         acc = acc * z + w[..., k]
     return acc * z if first else acc
+
+
+class PeriodicGrid:
+    r"""Full-period Fourier grid in :math:`s \in [0, 2\pi)`, no mirror plane: the axial basis of a
+    periodic cell that need not be symmetric (non-symmetric starts, momentum as a property).
+
+    ``M = 2N + 1`` equispaced nodes :math:`s_k = 2\pi k/M` (odd M: no Nyquist mode, see the module
+    docstring); every field is a trigonometric polynomial of degree N, nodal at all nodes.  Series
+    coefficients are ordered by wavenumber, ``[a_0, a_1, b_1, a_2, b_2, ...]`` for
+    :math:`a_0 + \sum_m a_m\cos ms + b_m\sin ms`, so that "the top third of the coefficients" is the
+    top third of the wavenumbers as on the other grids.  The same interface as
+    :class:`MirrorGrid` and :class:`~capelastic.numerics.lobatto.LobattoGrid` (see there).
+    """
+
+    kind = "periodic"
+    clamped = None
+    #: the computational interval [0, span] covers one whole period
+    span = 2 * np.pi
+
+    def __init__(self, N: int):
+        N = int(N)
+        if N < 2:
+            raise ValueError(f"N={N!r} is outside the admissible range N >= 2")
+        self.N = N
+        self.M = M = 2 * N + 1
+        self.s = 2 * np.pi / M * np.arange(M)
+        self.weights = np.full(M, 2 * np.pi / M)
+        k = np.arange(M)
+        dd = k[:, None] - k[None, :]
+        with np.errstate(divide="ignore"):
+            self.D = np.where(dd == 0, 0.0, 0.5 * (-1.0) ** np.abs(dd) / np.sin(np.pi * dd / M))
+        self.Ie = self.Eo = np.eye(M)
+        self.De = self.Do = self.D
+        self.even_nodes = self.odd_nodes = np.arange(M)
+        self.wavenumber = (np.arange(M) + 1) // 2
+        V = np.ones((M, M))
+        m = np.arange(1, N + 1)
+        V[:, 1::2] = np.cos(np.outer(self.s, m))
+        V[:, 2::2] = np.sin(np.outer(self.s, m))
+        self._V = V
+        self._Vinv = np.linalg.inv(V)
+
+    def __repr__(self):
+        return f"PeriodicGrid(N={self.N})"
+
+    def full_even(self, rows, end=0.0):
+        return np.asarray(rows, dtype=float)
+
+    full_odd = full_even
+
+    def series(self, full):
+        """Coefficients ``[a_0, a_1, b_1, ...]`` (axis 0) of values at the nodes (axis 0)."""
+        return np.tensordot(self._Vinv, np.asarray(full, dtype=float), axes=(1, 0))
+
+    def even_series(self, vals, end=0.0):
+        return self.series(vals)
+
+    odd_series = nodal_series = series
+
+    def even_values(self, coefficients):
+        return np.tensordot(self._V, coefficients, axes=(1, 0))
+
+    odd_values = even_values
+
+    def _complex(self, coefficients):
+        c = np.asarray(coefficients, dtype=float)
+        C = np.empty(c.shape[:-1] + (self.N + 1,), dtype=complex)
+        C[..., 0] = c[..., 0]
+        C[..., 1:] = c[..., 1::2] - 1j * c[..., 2::2]
+        return C
+
+    def evaluate(self, coefficients, s, derivative: int = 0):
+        r"""The series (coefficients along the last axis, broadcast against ``s``) or its
+        ``derivative``-th derivative at ``s``: the real part of :math:`\sum_m C_m (\mathrm i m)^d e^{\mathrm i ms}`,
+        :math:`C_m = a_m - \mathrm i b_m`."""
+        return _trig_series(self._complex(coefficients), s, derivative, 0).real
+
+    eval_even = eval_odd = evaluate
+
+    def pressure_values(self, Np: int):
+        """Values at the nodes of the first Np modes ``1, cos s, sin s, ...``, (M, Np)."""
+        return self._V[:, :Np].copy()
+
+    def pressure_coefficients(self, nodal, Np: int):
+        return self.series(nodal)[:Np]
+
+    def metric_series(self, dZk):
+        return self.series(dZk)
+
+    def map_Z(self, coefficients, s):
+        r""":math:`a_0 s + \sum_m [a_m\sin ms + b_m(1 - \cos ms)]/m`: the integral of the metric."""
+        C = self._complex(coefficients)
+        s = np.asarray(s, dtype=float)
+        m = np.arange(1, self.N + 1)
+        I = np.zeros_like(C)
+        I[..., 1:] = C[..., 1:] / (1j * m)
+        return C[..., 0].real * s + (_trig_series(I, s, 0, 0) - I.sum(axis=-1)).real
+
+    def map_dZ(self, coefficients, s, derivative: int = 0):
+        return self.evaluate(coefficients, s, derivative)
+
+    def filter_factors(self, cutoff: float, strength: float = 36.0, order: int = 36):
+        """The exponential filter by wavenumber, for the coefficient layout of :meth:`series`."""
+        sig = np.exp(-strength * (self.wavenumber / (cutoff * self.N)) ** order)
+        return sig, sig

@@ -81,6 +81,8 @@ class LobattoGrid:
     """
 
     kind = "lobatto"
+    #: the computational interval [0, span] (half a period of the cell)
+    span = np.pi
 
     def __init__(self, N: int, right: str = "clamp"):
         N = int(N)

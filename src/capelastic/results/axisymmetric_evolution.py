@@ -130,6 +130,7 @@ class AxisymmetricEvolution(Result):
         d, snaps, gr, params = rec["diag"], rec["snaps"], rec["grids"], rec["params"]
         basis = f.attrs.get("basis", "fourier")  # files of earlier versions: Fourier runs
         params["basis"] = basis.decode() if isinstance(basis, bytes) else str(basis)
+        params["symmetric"] = bool(f.attrs.get("symmetric", True))
         try:
             est = float(f.attrs.get("error_estimate", np.nan))
             tol = float(f.attrs["space_tol"])

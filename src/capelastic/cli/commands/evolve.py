@@ -24,6 +24,9 @@ def add_arguments(p):
                    help="periodic cell (default) or the paper's Fig. 1 domain -L..L, clamped at z = +-L")
     p.add_argument("--basis", choices=["fourier", "lobatto"], default=None,
                    help="axisymmetric: axial basis (default Fourier for periodic, Lobatto for paper)")
+    p.add_argument("--full-period", action="store_true",
+                   help="axisymmetric: compute the whole period, no mirror symmetry assumed (a random start "
+                        "then has random phases)")
     p.add_argument("--amplitude", type=float, default=0.01, help="relative perturbation of h^2 (default 0.01)")
     p.add_argument("--mode", type=int, default=None, help="single perturbation mode k (default: random)")
     p.add_argument("--seed", type=int, default=None, help="seed of the random perturbation")
@@ -57,7 +60,7 @@ def run(args):
         m = AxisymmetricModel(mat, args.alpha)
         length = args.length if args.length is not None else m.fastest_mode(args.Oh).wavelength
         r = m.evolve(Oh=args.Oh, length=length, n=8 if args.n is None else args.n, N=args.N, space_tol=args.space_tol,
-                     boundary=args.boundary, basis=args.basis,
+                     boundary=args.boundary, basis=args.basis, symmetric=not args.full_period,
                      steady_tol=1e-7 if args.steady_tol is None else args.steady_tol,
                      checkpoint_every=100 if args.checkpoint_every is None else args.checkpoint_every, **common)
         d = r.to_dict()
@@ -67,8 +70,9 @@ def run(args):
                 f"energy = {d['energy']:.10g}, volume drift = {d['volume_drift']:.3g}\noutput: {d['path']}")
         emit(args, d, text)
         return 0
-    if args.basis is not None:
-        raise ValueError(f"--basis={args.basis!r}: the slender model has no axial basis to choose")
+    if args.basis is not None or args.full_period:
+        raise ValueError(f"--basis={args.basis!r} / --full-period: options of --model axisymmetric (the slender "
+                         "model has no axial basis and no mirror symmetry to drop)")
     m = SlenderModel(mat, args.alpha, prestretch=args.prestretch)
     length = args.length
     if length is None:

@@ -167,12 +167,12 @@ class Run:
         c, d = self.cell, self.dyn
         x = d.x_of(y)
         L = c.L
-        zo = np.linspace(0.0, L / 2, N_Z_OUT)
+        zo = np.linspace(0.0, c.Z_end, N_Z_OUT)
         fe = FieldEvaluator(c, x, t=[1.0])
         s = fe.solve_z(zo)
         h = np.sqrt(2 * fe.ev_cos("b", s))[0]
         fm = FieldEvaluator(c, x, t=R_OUT**2)
-        sm = np.tile(c.s_of_Z(np.linspace(0.0, L / 2, N_ZM_OUT)), (len(R_OUT), 1))
+        sm = np.tile(c.s_of_Z(np.linspace(0.0, c.Z_end, N_ZM_OUT)), (len(R_OUT), 1))
         pr = fm.primitives(sm)
         r = R_OUT[:, None] * np.sqrt(2 * pr["b"])
         return (float(t), {"h": h, "r": r, "z": pr["z"], "p": pr["p"]})
@@ -192,10 +192,10 @@ def _initial_run(model, Oh, L, n, N, amplitude, mode, seed, space_tol, N_max, en
     A state that starts unresolved cannot be rescued by later rebuilds (its truncation error moves
     with every transfer) -- found by a fuzz: amplitude 0.9 on L = 2 at N = 16 starts with a tail of
     9e-3 (N = 64 gives 3e-9), and the run ended 'cannot follow the thread' at N_max."""
-    a, coef = _perturbation(N, amplitude, mode, seed)
+    a, coef, phases = _perturbation(N, amplitude, mode, seed, full=ends == "none")
     while True:
         run = Run(model, Oh, AxialMap.uniform(L), n, N, ends, basis)
-        y = _initial_state(run, a, coef)
+        y = _initial_state(run, a, coef, phases)
         tail = run.tails(y)["axial"]
         if tail <= REMAP_MARGIN * space_tol:
             return run, y
@@ -207,8 +207,9 @@ def _initial_run(model, Oh, L, n, N, amplitude, mode, seed, space_tol, N_max, en
         N = min(_next_N(N), N_max)
 
 
-def _perturbation(N, amplitude, mode, seed):
-    """(amplitude, coefficients of p(Z) in cos(2 pi k Z / L), k >= 1) of the initial state."""
+def _perturbation(N, amplitude, mode, seed, full: bool = False):
+    """(amplitude, coefficients of p(Z) in cos(2 pi k Z / L), k >= 1, phases or None) of the initial
+    state; random phases only for a random start on a full period (``full``)."""
     a = check_range("amplitude", amplitude, 0.0, 1.0, lo_open=False)
     if mode is not None:
         k = check_integer("mode", mode, 1, "perturbation mode", max(1, N // 4))
@@ -218,13 +219,15 @@ def _perturbation(N, amplitude, mode, seed):
         rng = np.random.default_rng(seed)
         kmax = max(1, N // 8)
         coef = rng.standard_normal(kmax) / np.arange(1, kmax + 1)
-        coef /= max(np.max(np.abs(np.cos(np.outer(np.linspace(0, np.pi, 1001), np.arange(1, kmax + 1))) @ coef)),
-                    1e-300)
-    return a, coef
+        phases = rng.uniform(0.0, 2 * np.pi, kmax) if full else np.zeros(kmax)
+        ss = np.linspace(0, 2 * np.pi if full else np.pi, 2001)
+        coef /= max(np.max(np.abs(np.cos(np.outer(ss, np.arange(1, kmax + 1)) + phases) @ coef)), 1e-300)
+        return a, coef, (phases if full else None)
+    return a, coef, None
 
 
-def _initial_state(run: Run, a, coef):
-    y = run.dyn.perturbed_state(a, coef)
+def _initial_state(run: Run, a, coef, phases=None):
+    y = run.dyn.perturbed_state(a, coef, phases)
     try:
         if run.basis != "fourier":  # J = 1 to the truncation error only on the polynomial grid
             y = run.project(y)
@@ -251,6 +254,8 @@ def _map_on(run: Run, y, t, tails):
     fails too, (None, the errors): the caller keeps the current map and raises N -- never a map
     that folds.  The metric is checked on 4097 points, more than any grid the run may use
     (N_max <= 2048)."""
+    if run.ends == "none":
+        return None, ["a full-period cell keeps its uniform map (maps are built for mirror-symmetric threads)"]
     x = run.dyn.x_of(y)
     errors = []
     s_check = np.linspace(0.0, np.pi, 4097)
@@ -392,14 +397,14 @@ def _peek_checkpoint(path):
         c = f[name]
         grid = np.array(c["grid"], dtype=np.int64)
         nmap = int(c["map"].shape[0])
-        has_basis = "basis" in f.attrs
+        has = {k for k in ("basis", "symmetric") if k in f.attrs}
     except (KeyError, OSError, ValueError, TypeError) as exc:
         raise CheckpointError(f"{path}: holds no readable checkpoint ({exc})") from None
     finally:
         f.close()
     if grid.shape != (2,):
         raise CheckpointError(f"{path}: checkpoint grid has shape {grid.shape}, expected (2,)")
-    return int(grid[0]), int(grid[1]), nmap, has_basis
+    return int(grid[0]), int(grid[1]), nmap, has
 
 
 def _alias(name, value, alias, alias_value, default):
@@ -409,7 +414,8 @@ def _alias(name, value, alias, alias_value, default):
     return default if value is None and alias_value is None else (value if value is not None else alias_value)
 
 
-def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="periodic", basis=None, amplitude=0.01,
+def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="periodic", basis=None, symmetric=True,
+           amplitude=0.01,
            mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
            checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-3,
@@ -441,6 +447,13 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     basis : {None, "fourier", "lobatto"}
         Axial basis (None: Fourier for "periodic", Lobatto for "paper"; the Fourier basis cannot
         carry the clamp).  "lobatto" on a periodic cell is an independent check of a Fourier run.
+    symmetric : bool
+        True (default): the periodic thread is mirror-symmetric about z = 0 and z = L/2 and half a
+        period is computed.  False: the whole period on the full-period Fourier grid
+        (:class:`~capelastic.numerics.fourier.PeriodicGrid`), no symmetry assumed (a random start
+        then has random phases; momentum and symmetry are properties, not constructions).  The
+        map stays uniform (maps follow mirror-symmetric threads only); N is raised as the tail
+        demands.  Outputs cover 0 <= z <= L.
     amplitude, mode, seed : float, int or None, int or None
         Initial state at rest, exactly incompressible: :math:`r = R\rho(Z)`,
         :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)`, so
@@ -497,11 +510,21 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     if boundary not in BOUNDARIES:
         raise ValueError(f"boundary={boundary!r}: the full axisymmetric model supports {BOUNDARIES}")
     ends = _ENDS[boundary]
-    basis = basis or ("fourier" if ends == "mirror" else "lobatto")
-    if basis not in ("fourier", "lobatto") or (basis == "fourier" and ends != "mirror"):
-        raise ValueError(f"basis={basis!r}: the axial basis is 'fourier' (periodic only) or 'lobatto'")
-    # the cell: one period (Z = 0..L/2 computed), or the clamped domain -L..L (Z = 0..L computed)
+    if symmetric not in (True, False):
+        raise ValueError(f"symmetric={symmetric!r} must be True or False")
+    if not symmetric:
+        if boundary != "periodic":
+            raise ValueError("symmetric=False needs boundary='periodic' (the paper's domain is symmetric about z = 0)")
+        ends = "none"
+    basis = basis or ("lobatto" if ends == "clamp" else "fourier")
+    if basis not in ("fourier", "lobatto") or (basis == "fourier" and ends == "clamp") or \
+            (basis == "lobatto" and ends == "none"):
+        raise ValueError(f"basis={basis!r}: the axial basis is 'fourier' (periodic only) or 'lobatto' (mirror-symmetric "
+                         "or clamped)")
+    # the cell: one period (Z = 0..L/2 computed, or 0..L if not symmetric), or the clamped domain
+    # -L..L (Z = 0..L computed)
     Lc = L if boundary == "periodic" else 2 * L
+    z_end = Lc if ends == "none" else Lc / 2
     n = check_integer("n", _alias("n", n, "n_r", n_r, 8), 4, "radial nodes", 40)
     N = check_integer("N", _alias("N", N, "n_z", n_z, 32), 16, "axial nodes", 1024)
     N_max = check_integer("N_max", N_max, N, "largest axial grid", 2048)
@@ -527,7 +550,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     settings = {"rtol": float(rtol), "atol": float(atol), "dt_fixed": float(dt or 0.0), "newton_tol": float(newton_tol),
                 "space_tol": float(space_tol), "remap_every": int(remap_every)}
     params = {"alpha": float(model.alpha), "Oh": float(Oh), "length": L, "n": n, "N": N, "boundary": boundary,
-              "basis": basis}
+              "basis": basis, "symmetric": bool(symmetric)}
 
     t0_wall = time.perf_counter()
     fields = _snapshot_fields()
@@ -535,9 +558,10 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     prior_snaps: list = []
     remaps: list = []
     if restart is not None:
-        nn, NN, nmap, has_basis = _peek_checkpoint(restart)
-        # files of versions before the Lobatto basis hold no "basis": they are Fourier runs
-        want = params if has_basis or basis != "fourier" else {k: v for k, v in params.items() if k != "basis"}
+        nn, NN, nmap, has = _peek_checkpoint(restart)
+        # files of earlier versions hold no "basis" / "symmetric": they are Fourier runs of a half cell
+        old = {"basis": "fourier", "symmetric": True}
+        want = {k: v for k, v in params.items() if k in has or k not in old or v != old[k]}
         probe = Run(model, Oh, AxialMap.uniform(Lc), nn, NN, ends, basis)
         ntot = probe.dyn.n
         ck = read_checkpoint(restart, _KIND, want=want, material=model.material,
@@ -571,10 +595,10 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
 
     ef = open_output(output, restart=restart, overwrite=overwrite, kind=_KIND, material=model.material,
                      params={**params, **settings},
-                     grids={"z_out": (np.linspace(0.0, Lc / 2, N_Z_OUT), "h0",
+                     grids={"z_out": (np.linspace(0.0, z_end, N_Z_OUT), "h0",
                                       "current axial positions of the surface samples (half cell)"),
                             "R_out": (R_OUT, "h0", "material radii of the field samples"),
-                            "Z_out": (np.linspace(0.0, Lc / 2, N_ZM_OUT), "h0",
+                            "Z_out": (np.linspace(0.0, z_end, N_ZM_OUT), "h0",
                                       "material axial coordinates of the field samples")},
                      fields=fields, diagnostics=_DIAG_SPEC, prior_diag=prior_diag, prior_snaps=prior_snaps)
     log = RunLog(ef, progress_bar(progress, t_end, f"evolve (full) alpha={model.alpha:g} Oh={Oh:g}"),
@@ -658,8 +682,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     st = list(prior_snaps) + list(log.snaps)
     col = {k: diag[:, i].copy() for i, k in enumerate(DIAG_NAMES)}
     return AxisymmetricEvolution(
-        z_out=np.linspace(0.0, Lc / 2, N_Z_OUT), h=st[-1][1]["h"], R_out=R_OUT.copy(),
-        Z_out=np.linspace(0.0, Lc / 2, N_ZM_OUT), t=col["t"], free_energy=col["free_energy"], kinetic=col["kinetic"],
+        z_out=np.linspace(0.0, z_end, N_Z_OUT), h=st[-1][1]["h"], R_out=R_OUT.copy(),
+        Z_out=np.linspace(0.0, z_end, N_ZM_OUT), t=col["t"], free_energy=col["free_energy"], kinetic=col["kinetic"],
         dissipation=col["dissipation"], volume=col["volume"], vmax=col["vmax"], r_min=col["r_min"],
         r_max=col["r_max"], dt=col["dt"], snapshot_t=np.array([s[0] for s in st]),
         snapshot_h=np.array([s[1]["h"] for s in st]), snapshot_r=np.array([s[1]["r"] for s in st]),
