@@ -1,5 +1,6 @@
-"""The Legendre-Gauss-Lobatto axial grid (numerics/lobatto.py): exactness of its rules and operators,
-and its ends -- against closed forms, and against the mirror Fourier grid it must agree with."""
+"""The axial bases of the full axisymmetric cell: the Legendre-Gauss-Lobatto grid (numerics/lobatto.py)
+and the full-period Fourier grid (numerics/fourier.PeriodicGrid) -- exactness of their rules and
+operators, their ends, and the interface they share with the mirror Fourier grid."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import numpy as np
 import pytest
 from numpy.polynomial import legendre as Lg
 
-from capelastic.numerics.fourier import MirrorGrid
+from capelastic.numerics.fourier import MirrorGrid, PeriodicGrid
 from capelastic.numerics.lobatto import LobattoGrid, lobatto_nodes
 
 
@@ -82,11 +83,11 @@ def test_same_interface_as_the_mirror_fourier_grid():
     names = ("even_nodes", "odd_nodes", "clamped", "full_even", "full_odd", "even_series", "odd_series",
              "nodal_series", "even_values", "odd_values", "eval_even", "eval_odd", "pressure_values",
              "pressure_coefficients", "metric_series", "map_Z", "map_dZ", "filter_factors", "Ie", "De", "Eo", "Do",
-             "s", "weights", "N")
-    for g in (MirrorGrid(10), LobattoGrid(10)):
+             "s", "weights", "N", "span")
+    for g in (MirrorGrid(10), LobattoGrid(10), PeriodicGrid(10)):
         for n in names:
             assert hasattr(g, n), (g, n)
-        assert np.sum(g.weights) == pytest.approx(np.pi, rel=1e-14)
+        assert np.sum(g.weights) == pytest.approx(g.span, rel=1e-14)
         f = np.cos(g.s) ** 2
         c = g.even_series(f[g.even_nodes], end=f[-1])
         assert np.allclose(g.even_values(c), f[g.even_nodes], atol=1e-13)
@@ -99,3 +100,19 @@ def test_same_interface_as_the_mirror_fourier_grid():
 def test_bad_input(kw, match):
     with pytest.raises(ValueError, match=match):
         LobattoGrid(**kw)
+
+
+def test_full_period_grid_series_and_map():
+    """PeriodicGrid: exact for trigonometric polynomials of degree N (values, derivatives, the map
+    integral), no parity assumed."""
+    g = PeriodicGrid(6)
+    f = lambda s: 0.3 + np.cos(s) - 0.5 * np.sin(2 * s) + 0.2 * np.sin(6 * s)  # noqa: E731
+    fp = lambda s: -np.sin(s) - np.cos(2 * s) + 1.2 * np.cos(6 * s)  # noqa: E731
+    F = lambda s: 0.3 * s + np.sin(s) + 0.25 * (np.cos(2 * s) - 1) - 0.2 / 6 * (np.cos(6 * s) - 1)  # noqa: E731
+    c = g.series(f(g.s))
+    ss = np.linspace(0.0, 2 * np.pi, 41)
+    assert np.abs(g.evaluate(c, ss) - f(ss)).max() < 1e-13
+    assert np.abs(g.evaluate(c, ss, 1) - fp(ss)).max() < 1e-12
+    assert np.abs(g.D @ f(g.s) - fp(g.s)).max() < 1e-12
+    assert np.abs(g.map_Z(c, ss) - F(ss)).max() < 1e-13
+    assert list(g.wavenumber[:5]) == [0, 1, 1, 2, 2]

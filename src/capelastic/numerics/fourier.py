@@ -11,13 +11,27 @@ points annihilates the Nyquist mode :math:`(-1)^k`, which becomes a spurious (ch
 pressure mode of an incompressible problem; with ``M`` odd the only null vector is the constant.
 Quadrature is the trapezoidal rule of the full period, exact for trigonometric polynomials of
 degree ``<= 2N``.
+
+:class:`PeriodicGrid` keeps all ``M`` points of the period (no mirror plane, no parity): the basis
+of a thread that need not be symmetric.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["MirrorGrid", "PeriodicGrid"]
+from .axial_basis import VandermondeBasis
+
+__all__ = ["MirrorGrid", "PeriodicGrid", "periodic_derivative"]
+
+
+def periodic_derivative(M: int) -> np.ndarray:
+    r"""Fourier differentiation matrix of M (odd) equispaced points of a 2 pi period (Trefethen,
+    Spectral Methods in MATLAB, ch. 3): :math:`D_{jk} = (-1)^{j-k}/(2\sin(\pi(j-k)/M))`, zero diagonal."""
+    k = np.arange(M)
+    dd = k[:, None] - k[None, :]
+    with np.errstate(divide="ignore"):
+        return np.where(dd == 0, 0.0, 0.5 * (-1.0) ** np.abs(dd) / np.sin(np.pi * dd / M))
 
 
 class MirrorGrid:
@@ -53,12 +67,7 @@ class MirrorGrid:
         self.s = 2 * np.pi / M * np.arange(N + 1)
         self.weights = np.full(N + 1, 2 * np.pi / M)
         self.weights[0] = np.pi / M
-        k = np.arange(M)
-        # Trefethen, Spectral Methods in MATLAB, ch. 3 (odd number of points):
-        # D_jk = (-1)^(j-k) / (2 sin(pi (j-k) / M))
-        dd = k[:, None] - k[None, :]
-        with np.errstate(divide="ignore"):
-            Df = np.where(dd == 0, 0.0, 0.5 * (-1.0) ** np.abs(dd) / np.sin(np.pi * dd / M))
+        Df = periodic_derivative(M)
         # folding: even f_full[j] = f[min(j, M-j)]; odd f_full[j] = +-f[...], f_full[0] = 0
         Fe = np.zeros((M, N + 1))
         Fo = np.zeros((M, N))
@@ -192,7 +201,7 @@ def _trig_series(coefficients, s, derivative: int, first: int):
     return acc * z if first else acc
 
 
-class PeriodicGrid:
+class PeriodicGrid(VandermondeBasis):
     r"""Full-period Fourier grid in :math:`s \in [0, 2\pi)`, no mirror plane: the axial basis of a
     periodic cell that need not be symmetric (non-symmetric starts, momentum as a property).
 
@@ -217,10 +226,7 @@ class PeriodicGrid:
         self.M = M = 2 * N + 1
         self.s = 2 * np.pi / M * np.arange(M)
         self.weights = np.full(M, 2 * np.pi / M)
-        k = np.arange(M)
-        dd = k[:, None] - k[None, :]
-        with np.errstate(divide="ignore"):
-            self.D = np.where(dd == 0, 0.0, 0.5 * (-1.0) ** np.abs(dd) / np.sin(np.pi * dd / M))
+        self.D = periodic_derivative(M)
         self.Ie = self.Eo = np.eye(M)
         self.De = self.Do = self.D
         self.even_nodes = self.odd_nodes = np.arange(M)
@@ -236,23 +242,10 @@ class PeriodicGrid:
         return f"PeriodicGrid(N={self.N})"
 
     def full_even(self, rows, end=0.0):
+        """Every node carries an unknown: the values themselves."""
         return np.asarray(rows, dtype=float)
 
     full_odd = full_even
-
-    def series(self, full):
-        """Coefficients ``[a_0, a_1, b_1, ...]`` (axis 0) of values at the nodes (axis 0)."""
-        return np.tensordot(self._Vinv, np.asarray(full, dtype=float), axes=(1, 0))
-
-    def even_series(self, vals, end=0.0):
-        return self.series(vals)
-
-    odd_series = nodal_series = series
-
-    def even_values(self, coefficients):
-        return np.tensordot(self._V, coefficients, axes=(1, 0))
-
-    odd_values = even_values
 
     def _complex(self, coefficients):
         c = np.asarray(coefficients, dtype=float)
@@ -269,16 +262,6 @@ class PeriodicGrid:
 
     eval_even = eval_odd = evaluate
 
-    def pressure_values(self, Np: int):
-        """Values at the nodes of the first Np modes ``1, cos s, sin s, ...``, (M, Np)."""
-        return self._V[:, :Np].copy()
-
-    def pressure_coefficients(self, nodal, Np: int):
-        return self.series(nodal)[:Np]
-
-    def metric_series(self, dZk):
-        return self.series(dZk)
-
     def map_Z(self, coefficients, s):
         r""":math:`a_0 s + \sum_m [a_m\sin ms + b_m(1 - \cos ms)]/m`: the integral of the metric."""
         C = self._complex(coefficients)
@@ -287,9 +270,6 @@ class PeriodicGrid:
         I = np.zeros_like(C)
         I[..., 1:] = C[..., 1:] / (1j * m)
         return C[..., 0].real * s + (_trig_series(I, s, 0, 0) - I.sum(axis=-1)).real
-
-    def map_dZ(self, coefficients, s, derivative: int = 0):
-        return self.evaluate(coefficients, s, derivative)
 
     def filter_factors(self, cutoff: float, strength: float = 36.0, order: int = 36):
         """The exponential filter by wavenumber, for the coefficient layout of :meth:`series`."""

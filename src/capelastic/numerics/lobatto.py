@@ -28,6 +28,8 @@ from functools import lru_cache
 import numpy as np
 from numpy.polynomial import legendre as Lg
 
+from .axial_basis import VandermondeBasis
+
 __all__ = ["LobattoGrid", "lobatto_nodes"]
 
 RIGHT_ENDS = ("mirror", "clamp")
@@ -56,7 +58,7 @@ def lobatto_nodes(N: int):
     return x, w, D
 
 
-class LobattoGrid:
+class LobattoGrid(VandermondeBasis):
     r"""Legendre-Gauss-Lobatto grid in :math:`s \in [0, \pi]` (see the module docstring).
 
     Parameters
@@ -124,27 +126,6 @@ class LobattoGrid:
         z = np.zeros(rows.shape[:-1] + (1,))
         return np.concatenate([z, rows, z], axis=-1)
 
-    def series(self, full):
-        """Legendre coefficients (along axis 0) of values at every node (axis 0)."""
-        return np.tensordot(self._Vinv, np.asarray(full, dtype=float), axes=(1, 0))
-
-    nodal_series = series
-
-    def even_series(self, vals, end=0.0):
-        """Coefficients (axis 0) of the b interpolant of values at ``even_nodes`` (axis 0)."""
-        return self.series(np.moveaxis(self.full_even(np.moveaxis(np.asarray(vals, float), 0, -1), end), -1, 0))
-
-    def odd_series(self, vals):
-        """Coefficients (axis 0) of the w interpolant of values at ``odd_nodes`` (axis 0)."""
-        return self.series(np.moveaxis(self.full_odd(np.moveaxis(np.asarray(vals, float), 0, -1)), -1, 0))
-
-    def even_values(self, coefficients):
-        """Values at ``even_nodes`` (axis 0) of a series (coefficients along axis 0)."""
-        return np.tensordot(self._V[self.even_nodes], coefficients, axes=(1, 0))
-
-    def odd_values(self, coefficients):
-        return np.tensordot(self._V[self.odd_nodes], coefficients, axes=(1, 0))
-
     def evaluate(self, coefficients, s, derivative: int = 0):
         r""":math:`\sum_m c_m P_m(x)` (or its ``derivative``-th s-derivative) at ``s`` (any shape),
         coefficients along the *last* axis, broadcast against ``s`` (Clenshaw's recurrence)."""
@@ -159,27 +140,11 @@ class LobattoGrid:
     eval_even = evaluate
     eval_odd = evaluate
 
-    # ------------------------------------------------------------------ pressure
-    def pressure_values(self, Np: int):
-        """Values at the nodes of the pressure modes :math:`P_0 .. P_{Np-1}`, (N+1, Np)."""
-        return self._V[:, :Np].copy()
-
-    def pressure_coefficients(self, nodal, Np: int):
-        """The first Np Legendre coefficients (axis 0) of nodal pressure values (axis 0)."""
-        return self.series(nodal)[:Np]
-
     # ------------------------------------------------------------------ the discrete map
-    def metric_series(self, dZk):
-        """Coefficients of the interpolant of the nodal metric (its integral is the discrete map)."""
-        return self.series(dZk)
-
     def map_Z(self, coefficients, s):
         r""":math:`\int_0^s` of the metric series (exact: the Lobatto rule of a degree-N polynomial)."""
         ci = Lg.legint(np.asarray(coefficients, float), lbnd=-1) * (np.pi / 2)
         return Lg.legval(2 * np.asarray(s, dtype=float) / np.pi - 1, ci)
-
-    def map_dZ(self, coefficients, s, derivative: int = 0):
-        return self.evaluate(coefficients, s, derivative)
 
     def filter_factors(self, cutoff: float, strength: float = 36.0, order: int = 36):
         r""":math:`e^{-a (m/(c N))^p}` for the series of even and of odd fields (m = 0..N)."""
