@@ -638,6 +638,9 @@ def test_full_period_random_start_conserves_momentum(nh10, monkeypatch, tmp_path
     E = r.energy
     assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max())
     assert np.abs(r.h - r.h[::-1]).max() > 1e-2  # not mirror-symmetric about z = L/2
+    # z = 0 and z = L are the same point of the periodic thread, though the material point Z = 0
+    # has moved (no mirror plane pins it): the surface samples are periodic
+    assert abs(r.h[0] - r.h[-1]) < 1e-10 and np.abs(r.snapshot_h[:, 0] - r.snapshot_h[:, -1]).max() < 1e-10
     assert r.stats["final_grid"][1] > 24 and r.remaps and r.params["symmetric"] is False
     assert all(rec["map_kept"] for rec in r.remaps)  # the uniform map, N raised
     back = ce.read_result(tmp_path / "full.h5")

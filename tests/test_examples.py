@@ -351,3 +351,15 @@ def test_fig1_full_dynamics(tmp_path_factory):
     assert abs(r.final_r_min - eq.r_min) < 1e-4 and abs(r.final_r_max - eq.r_max) < 1e-4
     assert abs(r.final_r_max - sl.h_max) > abs(r.final_r_max - eq.r_max)
     assert np.abs(r.volume - res["L"]).max() < 1e-10 * res["L"]
+
+
+def test_full_dynamics_domains(tmp_path_factory):
+    """The quick path: the clamped domain holds h = h0 at its ends and the volume 2L; the full period
+    from a random start without symmetry keeps its volume L and is not symmetric."""
+    res = run("full_dynamics_domains", tmp_path_factory)
+    paper, full, L = res["paper"], res["full"], res["L"]
+    assert paper.status == "t_end" and np.abs(paper.snapshot_h[:, -1] - 1.0).max() < 1e-13
+    assert np.abs(paper.volume - 24.0).max() < 1e-10 * 24.0
+    assert np.abs(full.volume - L).max() < 1e-10 * L
+    assert np.abs(full.h - full.h[::-1]).max() > 1e-3 and full.final_r_max > 1.0 > full.final_r_min
+    assert np.abs(full.snapshot_h[:, 0] - full.snapshot_h[:, -1]).max() < 1e-10  # z = 0 and L: one point

@@ -299,12 +299,14 @@ class AxisymmetricCell:
                 break
         return s
 
-    def node_table(self, values_at_nodes):
-        """(values, s) at the nodes and at s = pi (L/2 there: the Fourier grid has no node at pi),
-        the table of a monotone interpolation in s."""
+    def node_table(self, values_at_nodes, end_value=None):
+        """(values, s) at the nodes and at the end s = span, the table of a monotone interpolation
+        in s.  The Fourier grids have no node at their end; the value there is ``end_value``
+        (default ``Z_end``: the reference coordinate, and z on a mirror plane)."""
         g = self.grid
         if g.s[-1] < g.span:  # the Fourier grids have no node at their end
-            return np.append(values_at_nodes, self.Z_end), np.append(g.s, g.span)
+            end = self.Z_end if end_value is None else end_value
+            return np.append(values_at_nodes, end), np.append(g.s, g.span)
         return np.asarray(values_at_nodes, dtype=float), g.s
 
     # ------------------------------------------------------------------ packing

@@ -88,12 +88,19 @@ class FieldEvaluator:
         nt = len(self.t)
         zn = cell.Zk[None, :] + cell.grid.full_odd(self.rows["w"])
         s = np.empty((nt, len(z0)))
+        periodic = cell.ends == "none"
+        if periodic:
+            # no mirror plane pins the material point Z = 0 to z = 0: the surface of one period
+            # covers z(0) <= z < z(0) + L; a z0 outside is the same point a period away
+            z0 = zn[:, :1] + np.mod(z0[None, :] - zn[:, :1], cell.L)
+        else:
+            z0 = np.broadcast_to(z0, (nt, len(z0)))
         for i in range(nt):
-            s[i] = np.interp(z0, *cell.node_table(zn[i]))
+            s[i] = np.interp(z0[i], *cell.node_table(zn[i], zn[i, 0] + cell.L if periodic else None))
         prev = np.inf
         for _ in range(60):
             pr = self.primitives(s)
-            ds = (pr["z"] - z0[None, :]) / pr["zs"]
+            ds = (pr["z"] - z0) / pr["zs"]
             s = np.clip(s - ds, 0.0, cell.grid.span)
             step = float(np.max(np.abs(ds)))
             # converged, or at the rounding floor of z(s) (Newton's steps stop shrinking there;
