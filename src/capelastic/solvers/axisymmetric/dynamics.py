@@ -220,7 +220,7 @@ def _perturbation(N, amplitude, mode, seed, full: bool = False):
         kmax = max(1, N // 8)
         coef = rng.standard_normal(kmax) / np.arange(1, kmax + 1)
         phases = rng.uniform(0.0, 2 * np.pi, kmax) if full else np.zeros(kmax)
-        ss = np.linspace(0, 2 * np.pi if full else np.pi, 2001)
+        ss = np.linspace(0, 2 * np.pi, 2001) if full else np.linspace(0, np.pi, 1001)  # as before: same seed, same run
         coef /= max(np.max(np.abs(np.cos(np.outer(ss, np.arange(1, kmax + 1)) + phases) @ coef)), 1e-300)
         return a, coef, (phases if full else None)
     return a, coef, None
@@ -415,8 +415,7 @@ def _alias(name, value, alias, alias_value, default):
 
 
 def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="periodic", basis=None, symmetric=True,
-           amplitude=0.01,
-           mode=1, seed=None, restart=None,
+           amplitude=0.01, mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
            checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-3,
            space_tol=1e-6, remap_every=1, N_max=256, progress=None) -> AxisymmetricEvolution:
