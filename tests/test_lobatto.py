@@ -116,3 +116,13 @@ def test_full_period_grid_series_and_map():
     assert np.abs(g.D @ f(g.s) - fp(g.s)).max() < 1e-12
     assert np.abs(g.map_Z(c, ss) - F(ss)).max() < 1e-13
     assert list(g.wavenumber[:5]) == [0, 1, 1, 2, 2]
+
+
+@pytest.mark.parametrize("ends,basis,match", [("free", None, "ends"), ("clamp", "fourier", "basis"),
+                                              ("none", "lobatto", "basis"), ("mirror", "chebyshev", "basis")])
+def test_no_grid_for_the_pair_is_a_clear_error(ends, basis, match):
+    from capelastic.models.axisymmetric_cell import axial_basis
+
+    with pytest.raises(ValueError, match=match):
+        axial_basis(ends, basis)
+    assert axial_basis("clamp") == "lobatto" and axial_basis("none") == "fourier" and axial_basis("mirror") == "fourier"

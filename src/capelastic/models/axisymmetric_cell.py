@@ -60,7 +60,25 @@ import numpy as np
 from ..numerics.fourier import MirrorGrid, PeriodicGrid
 from .axisymmetric_grid import AxialMap, RadialBasis
 
-__all__ = ["AxisymmetricCell", "kinematics", "jacobian_det", "surface_density", "surface_coefficient"]
+__all__ = ["AxisymmetricCell", "axial_basis", "kinematics", "jacobian_det", "surface_density", "surface_coefficient"]
+
+#: (ends, basis) -> the axial grid class's name, for every admissible pair
+_GRIDS = {("mirror", "fourier"): "MirrorGrid", ("none", "fourier"): "PeriodicGrid",
+          ("mirror", "lobatto"): "LobattoGrid", ("clamp", "lobatto"): "LobattoGrid"}
+
+
+def axial_basis(ends: str, basis: str | None = None) -> str:
+    """The axial basis of a cell with these ``ends`` ("mirror", "clamp" or "none"): ``basis``, or
+    by default Lobatto for a clamped end and Fourier otherwise.  A ValueError names a pair that no
+    grid carries (the Fourier basis cannot hold a clamp, the Lobatto one has no full period)."""
+    if ends not in ("mirror", "clamp", "none"):
+        raise ValueError(f"ends={ends!r}: the end Z = L/2 of the cell is 'mirror' or 'clamp' (or 'none': the whole "
+                         "period, no mirror plane)")
+    basis = basis or ("lobatto" if ends == "clamp" else "fourier")
+    if (ends, basis) not in _GRIDS:
+        raise ValueError(f"basis={basis!r} with ends={ends!r}: the axial basis is 'fourier' (mirror ends or the whole "
+                         "period) or 'lobatto' (mirror or clamped end)")
+    return basis
 
 PRIMS = ("b", "bt", "bs", "zt", "zs")
 
@@ -217,19 +235,9 @@ class AxisymmetricCell:
         self.alpha = float(model.alpha)
         self.map = amap
         self.L = amap.L
-        basis = basis or ("lobatto" if ends == "clamp" else "fourier")
-        if ends not in ("mirror", "clamp", "none"):
-            raise ValueError(f"ends={ends!r}: the end Z = L/2 of the cell is 'mirror' or 'clamp' (or 'none': the "
-                             "whole period, no mirror plane)")
-        if basis == "fourier" and ends == "mirror":
-            self.grid = g = MirrorGrid(N)
-        elif basis == "fourier" and ends == "none":
-            self.grid = g = PeriodicGrid(N)
-        elif basis == "lobatto":
-            self.grid = g = LobattoGrid(N, right=ends)
-        else:
-            raise ValueError(f"basis={basis!r} with ends={ends!r}: the Fourier basis has mirror ends only; "
-                             "use basis='lobatto'")
+        basis = axial_basis(ends, basis)
+        self.grid = g = LobattoGrid(N, right=ends) if basis == "lobatto" else (
+            PeriodicGrid(N) if ends == "none" else MirrorGrid(N))
         self.ends, self.basis = ends, basis
         #: the reference coordinate at the end of the computed interval (L/2, or L for ends="none")
         self.Z_end = amap.L * g.span / (2 * np.pi)
@@ -254,9 +262,9 @@ class AxisymmetricCell:
                          "zt": ("w", 1, "Eo"), "zs": ("w", 0, "Do")}
         self.t_pts = {"e": rb.t_e, "p": rb.t_p, "s": np.array([1.0])}
         _, self.dZk, self.map_normalisation = amap.nodes(g)
-        # The discrete map: the interpolant (cosine or Legendre series) of the nodal metric (its
-        # integral is L/2 at s = pi exactly by the normalisation) and its integral.  Off-node evaluations (sections, transfers, plots) use
-        # it rather than the exact series, whose derivative at the mirror planes loses ~n^2 eps
+        # The discrete map: the interpolant (cosine, Fourier or Legendre series) of the nodal metric
+        # (its integral is Z_end at the end exactly, by the normalisation) and its integral.
+        # Off-node evaluations (sections, transfers, plots) use it rather than the exact series, whose derivative at the mirror planes loses ~n^2 eps
         # (measured: 1e-9 in K at the neck plane at alpha = 100)
         self.dZ_series = g.metric_series(self.dZk)
         self.Zk = self.Z_of_s(g.s)
@@ -289,7 +297,8 @@ class AxisymmetricCell:
         return self.grid.map_dZ(self.dZ_series, s, derivative)
 
     def s_of_Z(self, Z, tol: float = 1e-15):
-        """Inverse of the discrete map on the half cell (Newton from the nodal interpolant)."""
+        """Inverse of the discrete map on the computed interval 0 <= Z <= Z_end (Newton from the
+        nodal interpolant)."""
         Z = np.clip(np.asarray(Z, dtype=float), 0.0, self.Z_end)
         s = np.interp(Z, *self.node_table(self.Zk))
         for _ in range(50):

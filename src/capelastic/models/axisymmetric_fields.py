@@ -247,8 +247,8 @@ def transfer(cell_from: "AxisymmetricCell", x_from, cell_to: "AxisymmetricCell",
 
 #: Width (units h0, the section radius) of the layer at a clamped end where a rebuilt map gathers
 #: nodes: the end section is held at r = R while the thread beside it deforms (measured, alpha = 10,
-#: one wavelength on the paper's domain: 8 map rebuilds instead of 19 to t = 290, reached in 200 s
-#: instead of 300 s).
+#: one wavelength on the paper's domain: with the layer 8 map rebuilds to t = 378 and t = 446 after
+#: 305 s; without it 14 rebuilds to t = 288 and t = 633 after 517 s).
 CLAMP_LAYER_WIDTH = 1.0
 
 

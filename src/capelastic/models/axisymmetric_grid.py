@@ -245,7 +245,7 @@ class AxialMap:
         if not (np.all(dZ > 0) and np.all(np.isfinite(dZ))):
             raise ValueError(f"axial map: Z'(s) must be positive at the nodes (min {np.min(dZ):.3g})")
         # the grid covers half a period (mirror planes at its ends) or, span 2 pi, a whole one
-        norm = (self.L * getattr(grid, "span", np.pi) / (2 * np.pi)) / float(np.dot(grid.weights, dZ))
+        norm = (self.L * grid.span / (2 * np.pi)) / float(np.dot(grid.weights, dZ))
         return Zk, dZ * norm, norm
 
     def resolution(self, shape, grid: MirrorGrid) -> float:

@@ -32,7 +32,7 @@ import time
 import numpy as np
 
 from ...errors import AdmissibilityError, CheckpointError, ConvergenceError
-from ...models.axisymmetric_cell import AxisymmetricCell
+from ...models.axisymmetric_cell import AxisymmetricCell, axial_basis
 from ...models.axisymmetric_dynamics import AxisymmetricDynamics
 from ...models.axisymmetric_fields import FieldEvaluator, map_from_state, resolution_tails, transfer
 from ...models.axisymmetric_grid import AxialMap
@@ -515,11 +515,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         if boundary != "periodic":
             raise ValueError("symmetric=False needs boundary='periodic' (the paper's domain is symmetric about z = 0)")
         ends = "none"
-    basis = basis or ("lobatto" if ends == "clamp" else "fourier")
-    if basis not in ("fourier", "lobatto") or (basis == "fourier" and ends == "clamp") or \
-            (basis == "lobatto" and ends == "none"):
-        raise ValueError(f"basis={basis!r}: the axial basis is 'fourier' (periodic only) or 'lobatto' (mirror-symmetric "
-                         "or clamped)")
+    basis = axial_basis(ends, basis)
     # the cell: one period (Z = 0..L/2 computed, or 0..L if not symmetric), or the clamped domain
     # -L..L (Z = 0..L computed)
     Lc = L if boundary == "periodic" else 2 * L
