@@ -40,12 +40,14 @@ def small(nh10):
     return AxisymmetricDynamics(cell, 0.7)
 
 
-@pytest.fixture(scope="module", params=["mirror", "clamp", "none"])
+@pytest.fixture(scope="module", params=["mirror", "clamp", "none", "mirror-elements", "clamp-elements"])
 def both_ends(request, nh10):
-    """The periodic half cell (Fourier), the clamped one of the paper's domain (Lobatto) and the
-    full period without mirror planes (full Fourier)."""
-    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, 14 if request.param == "none" else 20,
-                            ends=request.param)
+    """The periodic half cell (Fourier), the clamped one of the paper's domain (Lobatto), the full
+    period without mirror planes (full Fourier), and both half cells on spectral elements (sparse
+    matrices; 4 elements, the clamped one graded)."""
+    ends, _, basis = request.param.partition("-")
+    N = 32 if basis else (14 if ends == "none" else 20)
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, N, ends=ends, basis=basis or None)
     return AxisymmetricDynamics(cell, 0.7)
 
 
@@ -67,6 +69,7 @@ def test_newton_matrix_is_the_derivative_of_the_momentum_rows(both_ends):
         assert np.abs(fd - K @ d).max() < 1e-7 * np.abs(fd).max()
     c = 7.3
     A, apply = dyn.newton_matrix(y, c)
+    A = A.toarray() if hasattr(A, "toarray") else A  # sparse on spectral elements
     nu = dyn.nu
     assert np.abs(A[:nu, :nu] - (Ku + c * Kv + c * c * M)).max() < 1e-13 * np.abs(A).max()
     assert np.array_equal(A[:nu, nu:], mp) and np.array_equal(A[nu:, :nu], gu)

@@ -64,7 +64,8 @@ __all__ = ["AxisymmetricCell", "axial_basis", "kinematics", "jacobian_det", "sur
 
 #: (ends, basis) -> the axial grid class's name, for every admissible pair
 _GRIDS = {("mirror", "fourier"): "MirrorGrid", ("none", "fourier"): "PeriodicGrid",
-          ("mirror", "lobatto"): "LobattoGrid", ("clamp", "lobatto"): "LobattoGrid"}
+          ("mirror", "lobatto"): "LobattoGrid", ("clamp", "lobatto"): "LobattoGrid",
+          ("mirror", "elements"): "ElementGrid", ("clamp", "elements"): "ElementGrid"}
 
 
 def axial_basis(ends: str, basis: str | None = None) -> str:
@@ -77,7 +78,7 @@ def axial_basis(ends: str, basis: str | None = None) -> str:
     basis = basis or ("lobatto" if ends == "clamp" else "fourier")
     if (ends, basis) not in _GRIDS:
         raise ValueError(f"basis={basis!r} with ends={ends!r}: the axial basis is 'fourier' (mirror ends or the whole "
-                         "period) or 'lobatto' (mirror or clamped end)")
+                         "period), 'lobatto' or 'elements' (mirror or clamped end)")
     return basis
 
 PRIMS = ("b", "bt", "bs", "zt", "zs")
@@ -227,6 +228,7 @@ class AxisymmetricCell:
         import math
 
         from ..numerics.lobatto import LobattoGrid
+        from ..numerics.spectral_elements import ElementGrid
 
         if not math.isfinite(model.alpha):
             raise ValueError(f"alpha={model.alpha!r}: the full equilibrium needs a finite alpha (an elastic solid)")
@@ -236,14 +238,17 @@ class AxisymmetricCell:
         self.map = amap
         self.L = amap.L
         basis = axial_basis(ends, basis)
-        self.grid = g = LobattoGrid(N, right=ends) if basis == "lobatto" else (
-            PeriodicGrid(N) if ends == "none" else MirrorGrid(N))
+        grids = {"lobatto": lambda: LobattoGrid(N, right=ends), "elements": lambda: ElementGrid(N, right=ends),
+                 "fourier": lambda: PeriodicGrid(N) if ends == "none" else MirrorGrid(N)}
+        self.grid = g = grids[basis]()
+        #: local axial basis: sparse operators and matrices (assembled element by element)
+        self.sparse = bool(getattr(g, "sparse", False))
         self.ends, self.basis = ends, basis
         #: the reference coordinate at the end of the computed interval (L/2, or L for ends="none")
         self.Z_end = amap.L * g.span / (2 * np.pi)
         self.radial = rb = RadialBasis(n)
         self.p_cut = int(p_cut)
-        self.Np = len(g.s) - self.p_cut
+        self.Np = g.pressure_count(self.p_cut) if self.sparse else len(g.s) - self.p_cut
         if self.Np < 1:
             raise ValueError(f"p_cut={p_cut!r} leaves no pressure modes at N={g.N}")
         self.Cp = g.pressure_values(self.Np)  # nodal values of the pressure modes
@@ -280,6 +285,9 @@ class AxisymmetricCell:
         # positive row weights of the constraint (the volume weight of each radial pressure
         # function, the same for every axial mode): the rows then read ~ (a mode of) J - 1
         self.p_row_weight = np.tile((self.Ap.T @ self.weights["p"]).sum(axis=1, keepdims=True) / g.span, (1, self.Np))
+        if self.sparse:  # element-local modes: a row per mode reads its coefficient of J - 1
+            self.p_row_weight = self.p_row_weight * g.pressure_row_scale(self.Np)[None, :]
+        self._patterns = {}
         self._lumped = None
 
     def __repr__(self):
@@ -317,6 +325,15 @@ class AxisymmetricCell:
             end = self.Z_end if end_value is None else end_value
             return np.append(values_at_nodes, end), np.append(g.s, g.span)
         return np.asarray(values_at_nodes, dtype=float), g.s
+
+    def at_unknowns(self, values, field: str):
+        """Quadrature-point weights (last axis) gathered at the s nodes of the unknowns of ``field``
+        ("b" or "w"): the node's value on the global grids (a point per node), the sum over the
+        points that share the node on the spectral elements (an element end belongs to two)."""
+        g = self.grid
+        if self.sparse:
+            return np.asarray(values) @ (g.Ie if field == "b" else g.Eo)
+        return np.asarray(values)[..., g.even_nodes if field == "b" else g.odd_nodes]
 
     # ------------------------------------------------------------------ packing
     def unpack(self, x) -> dict:
@@ -489,6 +506,8 @@ class AxisymmetricCell:
             key = (fu, su, fv, sv)
             groups[key] = groups[key] + Cm if key in groups else Cm
         row0 = self.offsets["p"] if pu_only else 0
+        if self.sparse:
+            return self._assemble_elements(groups, row0, scale_p_rows, pu_only)
         Jm = np.zeros((self.sizes["p"], row0) if pu_only else (self.n_dof, self.n_dof))
         for (fu, su, fv, sv), Cm in groups.items():
             Su, Sv = self.S[su], self.S[sv]
@@ -523,6 +542,74 @@ class AxisymmetricCell:
             Jm[sl] *= (-1.0 / self.p_row_weight.ravel())[:, None]
         return Jm
 
+    def _assemble_elements(self, groups, row0, scale_p_rows, pu_only):
+        r"""The sparse matrix of the grouped point Hessians on the spectral elements:
+        :math:`\sum_m L_u[m, k] L_v[m, l] C[m, i, j]` element by element (the element matrices of
+        :meth:`~capelastic.numerics.spectral_elements.ElementGrid.local`), scattered to the
+        unknowns.  The sparsity pattern (sorted unique entries) is computed once per cell and set of
+        terms; each call only sums the values into it (``np.bincount``)."""
+        import scipy.sparse as sps
+
+        g = self.grid
+        K, q = g.K, g.p + 1
+        acc: dict = {}
+        for (fu, su, fv, sv), Cm in groups.items():
+            Lu, _ = self._local_op(su)
+            Lv, _ = self._local_op(sv)
+            C = Cm.reshape((K, q) + Cm.shape[1:])
+            blk = np.einsum("emk,eml,emij->eikjl", Lu, Lv, C, optimize=True)
+            key = (fu, fv)
+            acc[key] = acc[key] + blk if key in acc else blk
+        keys = tuple(sorted(acc))
+        nrow = self.sizes["p"] if pu_only else self.n_dof
+        ncol = row0 if pu_only else self.n_dof
+        pat = self._patterns.get((keys, row0))
+        if pat is None:
+            pat = self._patterns[(keys, row0)] = self._element_pattern(keys, row0, nrow, ncol)
+        lin_sel, inv, indptr, indices, pscale = pat
+        vals = np.concatenate([acc[k].ravel() for k in keys])[lin_sel]
+        if scale_p_rows:
+            vals = vals * pscale
+        data = np.bincount(inv, weights=vals, minlength=len(indices))
+        return sps.csr_array((data, indices, indptr), shape=(nrow, ncol))
+
+    def _local_op(self, name):
+        g = self.grid
+        return g.local(name, self.Np // g.K) if name == "Pc" else g.local(name)
+
+    def _element_pattern(self, keys, row0, nrow, ncol):
+        """(kept entries, entry -> CSR slot, indptr, indices, pressure-row factor per entry) of the
+        element blocks of ``keys`` (see :meth:`_assemble_elements`)."""
+        g = self.grid
+        op = {"b": "Ie", "w": "Eo", "p": "Pc"}
+        rows, cols, fac = [], [], []
+        prw = (-1.0 / self.p_row_weight).ravel()
+        for fu, fv in keys:
+            _, iu = self._local_op(op[fu])
+            _, iv = self._local_op(op[fv])
+            nsu, nsv = self.shapes[fu][1], self.shapes[fv][1]
+            ni, nj = self.shapes[fu][0], self.shapes[fv][0]
+            I = np.arange(ni)[None, :, None, None, None]
+            J = np.arange(nj)[None, None, None, :, None]
+            ku = iu[:, None, :, None, None]
+            lv = iv[:, None, None, None, :]
+            r = self.offsets[fu] - row0 + I * nsu + ku
+            c = self.offsets[fv] + J * nsv + lv
+            ok = (ku >= 0) & (lv >= 0)
+            r, c, ok = np.broadcast_arrays(r, c, ok)
+            rows.append(np.where(ok, r, -1).ravel())
+            cols.append(np.where(ok, c, -1).ravel())
+            f = prw[np.clip(r - (self.offsets["p"] - row0), 0, len(prw) - 1)] if fu == "p" else np.ones(r.shape)
+            fac.append(f.ravel())
+        rows, cols, fac = np.concatenate(rows), np.concatenate(cols), np.concatenate(fac)
+        sel = np.nonzero(rows >= 0)[0]
+        lin = rows[sel].astype(np.int64) * ncol + cols[sel]
+        uniq, inv = np.unique(lin, return_inverse=True)
+        urow = uniq // ncol
+        indices = (uniq % ncol).astype(np.int32)
+        indptr = np.searchsorted(urow, np.arange(nrow + 1)).astype(np.int32)
+        return sel, inv, indptr, indices, fac[sel]
+
     # ------------------------------------------------------------------ metrics
     def mass_matrix(self, x=None) -> np.ndarray:
         r"""Kinetic-energy metric :math:`\int(\delta r^2 + \delta z^2)R\,\mathrm dR\,\mathrm dZ` (half cell).
@@ -536,7 +623,7 @@ class AxisymmetricCell:
         sw = g.weights[None, :] * self.dZk
         te = rb.t_e
         # block diagonal in s: the quadrature points are the nodes (those of the unknowns)
-        sb, sz = sw[:, g.even_nodes], sw[:, g.odd_nodes]
+        sb, sz = self.at_unknowns(sw, "b"), self.at_unknowns(sw, "w")
         inv_a2 = np.ones((len(te), sb.shape[1])) if x is None else 1.0 / (2 * (Vb @ self.unpack(x)["b"]))
         wb = (rb.w_e / 2 * te)[:, None] * inv_a2 * sb
         Mb = np.einsum("ei,ek,ej->kij", Vb, wb, Vb)
@@ -569,8 +656,8 @@ class AxisymmetricCell:
         if self._lumped is None:
             rb, g = self.radial, self.grid
             sw = g.weights[None, :] * self.dZk
-            wb = self._rad("b", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)[:, g.even_nodes]
-            wz = self._rad("w", "e", 0).T @ ((rb.w_e / 2)[:, None] * sw)[:, g.odd_nodes]
+            wb = self._rad("b", "e", 0).T @ self.at_unknowns((rb.w_e / 2)[:, None] * sw, "b")
+            wz = self._rad("w", "e", 0).T @ self.at_unknowns((rb.w_e / 2)[:, None] * sw, "w")
             self._lumped = self.pack(wb, wz, np.ones(self.shapes["p"]))
         return self._lumped
 
@@ -611,7 +698,10 @@ class AxisymmetricCell:
         pressure :math:`p = \\alpha\\gamma + P_{rR}(\\mathbf I)`."""
         P, _ = self.model.constitutive(np.array([[1.0], [0.0], [0.0], [1.0], [1.0]]))
         pc = np.zeros(self.shapes["p"])
-        pc[:, 0] = self.coef + P[0, 0]
+        if self.sparse:  # the constant: the mode P_0 of every element
+            pc = self.pressure_modes(np.full((self.shapes["p"][0], len(self.grid.s)), self.coef + P[0, 0]))
+        else:
+            pc[:, 0] = self.coef + P[0, 0]
         return self.pack(np.full(self.shapes["b"], 0.5), np.zeros(self.shapes["w"]), pc)
 
     def slender_state(self, shape) -> np.ndarray:

@@ -75,6 +75,11 @@ def rate_matrix(F):
                      [z, z, z, z, 1.0 / a]])
 
 
+def _dense(A) -> np.ndarray:
+    """A as a dense array (the test-facing Jacobians of a cell on spectral elements are sparse)."""
+    return A.toarray() if hasattr(A, "toarray") else A
+
+
 class AxisymmetricDynamics:
     r"""Inertia, viscosity and the state layout of the full dynamics on one discrete cell.
 
@@ -116,8 +121,8 @@ class AxisymmetricDynamics:
         self.te = rb.t_e[:, None]
         self.cw = cell.weights["e"]
         # the kinetic terms live at the nodes of the unknowns (quadrature points = nodes)
-        self.cwb = self.cw[:, cell.grid.even_nodes]
-        self.cwz = self.cw[:, cell.grid.odd_nodes]
+        self.cwb = cell.at_unknowns(self.cw, "b")
+        self.cwz = cell.at_unknowns(self.cw, "w")
         nb, nw = cell.sizes["b"], cell.sizes["w"]
         Nb, Nw = cell.shapes["b"][1], cell.shapes["w"][1]
         # indices of the per-s-node radial blocks in u (b: (i, k) -> i Nb + k; w: nb + i Nw + k, k
@@ -174,8 +179,9 @@ class AxisymmetricDynamics:
         w = self._mass_weights(self.Vb @ self._fields(u)["b"])
         return self._sparse_blocks(*w, invert=True) if sparse else self._blocks(*w, invert=True)
 
-    def _sparse_blocks(self, db, dw, invert: bool = False):
-        """:meth:`_blocks` as a CSR matrix (the radial blocks stacked and inverted at once)."""
+    def _sparse_blocks(self, db, dw, invert: bool = False, size: int | None = None):
+        """:meth:`_blocks` as a CSR matrix (the radial blocks stacked and inverted at once), of
+        ``size`` rows and columns (default nu: the displacement unknowns)."""
         import scipy.sparse as sps
 
         rows, cols, vals = [], [], []
@@ -188,7 +194,7 @@ class AxisymmetricDynamics:
             cols.append(np.broadcast_to(idx[:, None, :], B.shape).ravel())
             vals.append(B.ravel())
         return sps.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                              shape=(self.nu, self.nu))
+                              shape=(size or self.nu,) * 2)
 
     def inertia_jacobians(self, u, v, a):
         """(d/du, d/dv, d/da) of :meth:`inertia` (dense, block-diagonal in s)."""
@@ -249,8 +255,8 @@ class AxisymmetricDynamics:
             return np.zeros((nu, nu)), np.zeros((nu, nu))
         H0 = self._viscous_hessians(u, v, 0.0)
         H1 = self._viscous_hessians(u, v, 1.0)
-        Cu = self.cell.primitive_matrix(H0)[:nu, :nu]
-        Cv = self.cell.primitive_matrix({k: H1[k] - H0[k] for k in H0})[:nu, :nu]
+        Cu = _dense(self.cell.primitive_matrix(H0)[:nu, :nu])
+        Cv = _dense(self.cell.primitive_matrix({k: H1[k] - H0[k] for k in H0})[:nu, :nu])
         return Cu, Cv
 
     def dissipation_points(self, u, v):
@@ -313,7 +319,7 @@ class AxisymmetricDynamics:
         tests: the time stepper uses :meth:`newton_matrix`."""
         u, v, a, p = self.split(y)
         nu = self.nu
-        Jc = self.cell.jacobian(np.concatenate([u, p]))
+        Jc = _dense(self.cell.jacobian(np.concatenate([u, p])))
         Iu, Iv, M = self.inertia_jacobians(u, v, a)
         Cu, Cv = self.viscous_jacobians(u, v)
         return Jc[:nu, :nu] + Iu + Cu, Iv + Cv, M, Jc[:nu, nu:], Jc[nu:, :nu]
@@ -337,7 +343,10 @@ class AxisymmetricDynamics:
         ivb = al * cw * t * (-vbe / (2 * be**2))
         db = al * cw * t * (-abe / (2 * be**2) + vbe**2 / (2 * be**3)) + c * ivb + c * c * mb
         nu = self.nu
-        A[:nu, :nu] += self._blocks(db, c * c * mw)
+        if cl.sparse:
+            A = (A + self._sparse_blocks(db, c * c * mw, size=A.shape[0])).tocsc()
+        else:
+            A[:nu, :nu] += self._blocks(db, c * c * mw)
 
         def apply(ru, rv):
             fr, fz = self._fields(ru), self._fields(c * ru + rv)

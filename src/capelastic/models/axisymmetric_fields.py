@@ -202,7 +202,8 @@ def diagnostics(cell, x) -> dict:
 def resolution_tails(cell, x) -> dict:
     """Spectral tails of the displacement fields: ``radial`` (the largest of the last two Legendre
     coefficients in t of b and w, relative to the largest) and ``axial`` (the largest cosine/sine
-    coefficient of b and w in the top third of the modes, relative).  The solver refines the
+    coefficient of b and w in the top third of the modes, relative; on spectral elements those of
+    the two highest degrees of every element).  The solver refines the
     direction whose tail exceeds the error target (measured: at alpha >= 50 with N = "auto" the
     T and K spreads are limited by n).
 
@@ -219,7 +220,8 @@ def resolution_tails(cell, x) -> dict:
         c = np.linalg.solve(Lg.legvander(2 * nodes - 1, len(nodes) - 1), f[key])
         rad = max(rad, float(np.max(np.abs(c[-2:])) / max(np.max(np.abs(c)), floor[key])))
         a = np.abs(g.even_series(f[key].T, end=0.5).T if key == "b" else g.odd_series(f[key].T).T)
-        ax = max(ax, float(np.max(a[:, 2 * a.shape[1] // 3:]) / max(np.max(a), floor[key])))
+        top = g.top_modes(a.shape[1]) if hasattr(g, "top_modes") else slice(2 * a.shape[1] // 3, None)
+        ax = max(ax, float(np.max(a[:, top]) / max(np.max(a), floor[key])))
     return {"radial": rad, "axial": ax}
 
 

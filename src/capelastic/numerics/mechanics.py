@@ -22,14 +22,47 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sps
+import scipy.sparse.linalg as spla
 
-__all__ = ["ReducedNewton"]
+__all__ = ["ReducedNewton", "factorise"]
+
+
+class _SparseLU:
+    """SuperLU factors of a sparse matrix, with the check that no pivot vanished."""
+
+    def __init__(self, A):
+        with np.errstate(divide="raise", over="raise", invalid="raise"):
+            self.lu = spla.splu(sps.csc_matrix(A))
+        d = self.lu.U.diagonal()
+        if not np.all(np.isfinite(d)) or np.min(np.abs(d)) == 0.0:
+            raise np.linalg.LinAlgError("singular sparse matrix")
+
+    def solve(self, b):
+        return self.lu.solve(np.asarray(b, dtype=float))
+
+
+class _DenseLU:
+    def __init__(self, A):
+        with np.errstate(divide="raise", over="raise", invalid="raise"):
+            self.lu = sla.lu_factor(A, check_finite=True)
+        if not np.all(np.isfinite(self.lu[0])) or np.min(np.abs(np.diag(self.lu[0]))) == 0.0:
+            raise np.linalg.LinAlgError("singular matrix")
+
+    def solve(self, b):
+        return sla.lu_solve(self.lu, b, check_finite=False)
+
+
+def factorise(A):
+    """LU factors of A with a ``solve(b)`` method: LAPACK for a dense array, SuperLU (COLAMD
+    ordering) for a scipy sparse matrix.  Raises numpy.linalg.LinAlgError if a pivot vanishes."""
+    return _SparseLU(A) if sps.issparse(A) else _DenseLU(A)
 
 
 class ReducedNewton:
     """``factor`` / ``solve`` callbacks (controller signature ``fn(y, out, w, iw)``) of the reduced
-    Newton matrix.  The problem gives ``matrix(y, c) -> (A, apply)``: the reduced matrix (dense,
-    ``nu + np`` square) and ``apply(r_u, r_v) = K_v r_u + M_a (c r_u + r_v)`` at the same state."""
+    Newton matrix.  The problem gives ``matrix(y, c) -> (A, apply)``: the reduced matrix (dense or
+    scipy sparse, ``nu + np`` square) and ``apply(r_u, r_v) = K_v r_u + M_a (c r_u + r_v)`` at the same state."""
 
     def __init__(self, matrix, nu: int, np_: int):
         self.matrix = matrix
@@ -48,11 +81,8 @@ class ReducedNewton:
         self._key = None
         try:
             A, apply = self.matrix(y, c)
-            with np.errstate(divide="raise", over="raise", invalid="raise"):
-                lu = sla.lu_factor(A, check_finite=True)
-            if not np.all(np.isfinite(lu[0])) or np.min(np.abs(np.diag(lu[0]))) == 0.0:
-                return 0
-        except (FloatingPointError, ValueError, ZeroDivisionError, np.linalg.LinAlgError):
+            lu = factorise(A)
+        except (FloatingPointError, ValueError, ZeroDivisionError, RuntimeError, np.linalg.LinAlgError):
             return 0
         self._lu, self._c, self._apply = lu, c, apply
         self._key = key
@@ -63,7 +93,7 @@ class ReducedNewton:
         nu, c = self.nu, self._c
         ru, rv, rm, rg = r[:nu], r[nu:2 * nu], r[2 * nu:3 * nu], r[3 * nu:]
         rhs = np.concatenate([rm + self._apply(ru, rv), rg])
-        d = sla.lu_solve(self._lu, rhs, check_finite=False)
+        d = self._lu.solve(rhs)
         du = d[:nu]
         dv = c * du - ru
         da = c * dv - rv
@@ -77,6 +107,6 @@ class ReducedNewton:
         r"""Position correction :math:`\delta u` with :math:`g_u\,\delta u = -g` (and no momentum
         residual), from the factored matrix: a Newton step on the constraint alone."""
         nu = self.nu
-        d = sla.lu_solve(self._lu, np.concatenate([np.zeros(nu), -np.asarray(g)]), check_finite=False)
+        d = self._lu.solve(np.concatenate([np.zeros(nu), -np.asarray(g)]))
         return d[:nu]
 

@@ -30,6 +30,7 @@ import math
 import time
 
 import numpy as np
+import scipy.sparse as sps
 
 from ...errors import AdmissibilityError, CheckpointError, ConvergenceError
 from ...models.axisymmetric_cell import AxisymmetricCell, axial_basis
@@ -37,7 +38,8 @@ from ...models.axisymmetric_dynamics import AxisymmetricDynamics
 from ...models.axisymmetric_fields import FieldEvaluator, map_from_state, resolution_tails, transfer
 from ...models.axisymmetric_grid import AxialMap
 from ...numerics import bdf2
-from ...numerics.mechanics import ReducedNewton
+from ...numerics.mechanics import ReducedNewton, factorise
+from ...numerics.spectral_elements import ELEMENT_DEGREE
 from ...results.axisymmetric_evolution import DIAG_NAMES, AxisymmetricEvolution
 from ...results.checkpoint import read_checkpoint
 from ...validation import check_integer, check_Oh, check_range
@@ -55,6 +57,8 @@ R_OUT = np.linspace(0.0, 1.0, 5)
 N_ZM_OUT = 65
 #: The constraint rows (|J - 1| per pressure mode) are restored to this after each step.
 CONSTRAINT_TOL = 1e-13
+#: ... or to where Newton steps on the constraint stop reducing it, if that is below this.
+ROUNDING_FLOOR = 1e-11
 #: A rebuilt map at a raised N must bring the axial tail to this fraction of space_tol (at the
 #: current N, below space_tol suffices: N is raised only when the map alone cannot do it).
 REMAP_MARGIN = 0.5
@@ -101,12 +105,15 @@ class Run:
             # the position constraint (hence the volume) to rounding, not just to the Newton
             # tolerance: Newton steps on g(u) = 0 alone with the factored matrix
             changed = 0
+            prev = np.inf
             for _ in range(12):  # contracts at the staleness of the factored matrix
                 g = dyn.constraint(y)
                 if g is None:
                     return changed
-                if np.max(np.abs(g)) <= CONSTRAINT_TOL:
+                res = float(np.max(np.abs(g)))
+                if res <= CONSTRAINT_TOL or (res <= ROUNDING_FLOOR and res > 0.5 * prev):
                     break
+                prev = res
                 y[dyn.su] += self.newton.constraint_correction(g)
                 changed = 1
             return changed
@@ -145,21 +152,27 @@ class Run:
         d, c = self.dyn, self.cell
         y = y.copy()
         g = None
+        prev = np.inf
         for _ in range(8):
             x = d.x_of(y)
             g = c.residual(x)[d.nu:]
-            if np.max(np.abs(g)) <= tol:
+            res = float(np.max(np.abs(g)))
+            # converged, or stalled at the rounding floor of the rows (Newton converges
+            # quadratically: a residual that no longer halves is rounding; measured 1.2e-13 on
+            # 48 spectral elements with a stretch of 2)
+            if res <= tol or (res <= ROUNDING_FLOOR and res > 0.5 * prev):
                 break
+            prev = res
             G = c.constraint_jacobian(x)
             MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
-            y[d.su] -= MiGt @ np.linalg.solve(G @ MiGt, g)
+            y[d.su] -= MiGt @ _solve(G @ MiGt, g)
         else:
             raise ConvergenceError(f"projection onto J = 1 (initial state or transfer) did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
         x = d.x_of(y)
         G = c.constraint_jacobian(x)
         MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
-        y[d.sv] -= MiGt @ np.linalg.solve(G @ MiGt, G @ y[d.sv])
+        y[d.sv] -= MiGt @ _solve(G @ MiGt, G @ y[d.sv])
         return y
 
     # ------------------------------------------------------------------ output
@@ -176,6 +189,11 @@ class Run:
         pr = fm.primitives(sm)
         r = R_OUT[:, None] * np.sqrt(2 * pr["b"])
         return (float(t), {"h": h, "r": r, "z": pr["z"], "p": pr["p"]})
+
+
+def _solve(S, b):
+    """S^-1 b for the (pressure-sized) Schur complement: LAPACK if dense, SuperLU if sparse."""
+    return factorise(S).solve(b) if sps.issparse(S) else np.linalg.solve(S, b)
 
 
 def _snapshot_fields():
@@ -521,8 +539,16 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     Lc = L if boundary == "periodic" else 2 * L
     z_end = Lc if ends == "none" else Lc / 2
     n = check_integer("n", _alias("n", n, "n_r", n_r, 8), 4, "radial nodes", 40)
-    N = check_integer("N", _alias("N", N, "n_z", n_z, 32), 16, "axial nodes", 1024)
-    N_max = check_integer("N_max", N_max, N, "largest axial grid", 2048)
+    # the local basis (sparse matrices) reaches the paper's Fig. 1 grids; a global one is dense
+    local = basis == "elements"
+    N = check_integer("N", _alias("N", N, "n_z", n_z, 32), 16, "axial nodes", 8192 if local else 1024)
+    N_max = check_integer("N_max", N_max, N, "largest axial grid", 16384 if local else 2048)
+    if local:
+        for name, val in (("N", N), ("N_max", N_max)):
+            if val % ELEMENT_DEGREE:
+                raise ValueError(f"{name}={val!r}: with basis='elements' the axial grid is K elements of degree "
+                                 f"{ELEMENT_DEGREE}, so {name} = K * {ELEMENT_DEGREE} must be a multiple of "
+                                 f"{ELEMENT_DEGREE}")
     remap_every = check_integer("remap_every", remap_every, 1, "steps between tail checks")
     checkpoint_every = check_integer("checkpoint_every", checkpoint_every, 1, "steps between checkpoints")
     for name, val in (("rtol", rtol), ("atol", atol), ("dt0", dt0), ("newton_tol", newton_tol),

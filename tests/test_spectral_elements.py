@@ -1,0 +1,218 @@
+"""Spectral elements along the axis: the grid, the sparse cell, and the paper's clamped domain on it.
+
+References: the global Legendre-Gauss-Lobatto grid (one element is that grid, to rounding), finite
+differences of the residual, exactness of the composite Lobatto rule, interpolation orders, and the
+Lobatto run of the same transient (an independent basis).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import capelastic as ce
+import capelastic.numerics.spectral_elements as se
+from capelastic.models.axisymmetric_cell import AxisymmetricCell
+from capelastic.models.axisymmetric_grid import AxialMap
+from capelastic.numerics.lobatto import LobattoGrid
+from capelastic.numerics.spectral_elements import ElementGrid
+
+
+@pytest.fixture(scope="module")
+def nh10():
+    return ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+
+
+# --------------------------------------------------------------------------- the grid
+@pytest.mark.parametrize("right", ["clamp", "mirror"])
+def test_one_element_is_the_lobatto_grid(right):
+    g, lob = ElementGrid(8, right), LobattoGrid(8, right)
+    assert g.K == 1 and g.layers == 0
+    assert np.array_equal(g.s, lob.s) and np.array_equal(g.weights, lob.weights)
+    for name in ("Ie", "De", "Eo", "Do"):
+        assert np.array_equal(getattr(g, name).toarray(), getattr(lob, name))
+    assert (g.clamped is None) == (lob.clamped is None)
+
+
+def test_clamped_grid_is_graded_geometrically():
+    g = ElementGrid(96, "clamp")  # 12 elements, 3 geometric layers at s = pi
+    assert g.layers == 3
+    h = g.h
+    # 9 equal slots, the last one split into a(1 - r), a r(1 - r), a r^2 (1 - r), a r^3
+    assert np.allclose(h[:8], h[0]) and h.sum() == pytest.approx(np.pi, rel=1e-15)
+    assert h[8:].sum() == pytest.approx(h[0], rel=1e-14)
+    assert np.allclose(h[9:11] / h[8:10], g.ratio) and h[-1] == pytest.approx(h[0] * g.ratio**3, rel=1e-12)
+    assert ElementGrid(96, "mirror").layers == 0  # a mirror plane is smooth
+
+
+@pytest.mark.parametrize("right", ["clamp", "mirror"])
+def test_composite_lobatto_rule_is_exact_to_degree_2p_minus_1(right):
+    g = ElementGrid(48, right)
+    # a different polynomial on every element: exact integrals by element
+    rng = np.random.default_rng(0)
+    c = rng.standard_normal((g.K, 2 * g.p))  # degree 2p - 1 in the local coordinate
+    e = np.repeat(np.arange(g.K), g.p + 1)  # an element end is a point of both elements: its own one
+    vals = np.polynomial.legendre.legval(np.tile(g.x, g.K), c[e].T, tensor=False)
+    exact = (g.h / 2) * 2 * c[:, 0]  # int_{-1}^{1} P_0 = 2, higher P_m integrate to 0
+    assert np.sum(g.weights * vals) == pytest.approx(exact.sum(), abs=1e-13)
+
+
+def test_interpolation_converges_at_order_p_plus_1():
+    f = lambda s: np.exp(np.cos(s)) * np.sin(2 * s) + 0.5  # noqa: E731
+    df = lambda s: np.exp(np.cos(s)) * (2 * np.cos(2 * s) - np.sin(s) * np.sin(2 * s))  # noqa: E731
+    ss = np.linspace(0.0, np.pi, 2001)
+    errs, derrs, Ks = [], [], []
+    for N in (32, 64, 128):
+        g = ElementGrid(N, "mirror")
+        c = g.even_series(f(g.s[g.even_nodes]))
+        errs.append(np.abs(g.eval_even(c, ss) - f(ss)).max())
+        derrs.append(np.abs(g.eval_even(c, ss, 1) - df(ss)).max())
+        Ks.append(g.K)
+        assert np.abs(g.even_values(c) - f(g.s[g.even_nodes])).max() < 1e-14
+    order = -np.polyfit(np.log(Ks), np.log(errs), 1)[0]
+    dorder = -np.polyfit(np.log(Ks), np.log(derrs), 1)[0]
+    assert order > 8.0 and dorder > 7.0  # p + 1 = 9 and p = 8
+
+
+def test_discrete_map_and_pressure_modes():
+    g = ElementGrid(64, "clamp")
+    ss = np.linspace(0.0, np.pi, 777)
+    metric = 1 + 0.3 * g.s**2  # a polynomial of degree 2: the piecewise interpolant is exact
+    c = g.metric_series(metric)
+    assert np.abs(g.map_Z(c, ss) - (ss + 0.1 * ss**3)).max() < 1e-13
+    # rounding of the coefficients times the derivative's scale p^2 (2 / h) on the shortest layer
+    assert np.abs(g.map_dZ(c, ss, 1) - 0.6 * ss).max() < 10 * np.finfo(float).eps * g.p**2 * 2 / g.h.min()
+    Np = g.pressure_count(2)
+    assert Np == g.K * (g.p - 1)
+    Cp = g.pressure_values(Np).toarray()
+    assert np.abs(g.pressure_coefficients(Cp, Np) - np.eye(Np)).max() < 1e-13
+    assert g.top_modes(2 * (g.p + 1)).sum() == 4  # the two highest degrees of each element
+
+
+@pytest.mark.parametrize("kw,match", [(dict(N=20), "multiple"), (dict(N=4), "multiple"), (dict(N=64, p=2), "p=2"),
+                                      (dict(N=64, right="open"), "right"), (dict(N=64, layers=8), "layers"),
+                                      (dict(N=64, ratio=1.5), "ratio")])
+def test_bad_grid_input(kw, match):
+    with pytest.raises(ValueError, match=match):
+        ElementGrid(**kw)
+
+
+# --------------------------------------------------------------------------- the sparse cell
+def _perturbed(cell, rng, amp=1e-2):
+    x = cell.uniform_state()
+    scale = np.ones(cell.n_dof)
+    scale[cell.field_slices()["p"]] = 10.0
+    return x + amp * rng.standard_normal(cell.n_dof) * scale
+
+
+@pytest.mark.parametrize("ends", ["clamp", "mirror"])
+def test_one_element_cell_is_the_lobatto_cell(nh10, ends):
+    """Same energy, same displacement rows and Jacobian; the constraint rows differ only by the
+    per-mode row weights of the element pressure."""
+    lob = AxisymmetricCell(nh10, AxialMap.uniform(24.0), 6, 8, ends=ends, basis="lobatto")
+    el = AxisymmetricCell(nh10, AxialMap.uniform(24.0), 6, 8, ends=ends, basis="elements")
+    assert el.sparse and not lob.sparse and el.n_dof == lob.n_dof
+    x = _perturbed(lob, np.random.default_rng(1))
+    assert el.energy(x) == pytest.approx(lob.energy(x), rel=1e-14)
+    RL, JL = lob.residual_and_jacobian(x)
+    RE, JE = el.residual_and_jacobian(x)
+    JE = JE.toarray()
+    nu = lob.offsets["p"]
+    sc = (el.p_row_weight / lob.p_row_weight).ravel()
+    assert np.abs(RL[:nu] - RE[:nu]).max() < 1e-13
+    assert np.abs(RL[nu:] - RE[nu:] * sc).max() < 1e-14
+    assert np.abs(JL[:nu] - JE[:nu]).max() < 1e-12 * np.abs(JL).max()
+    assert np.abs(JL[nu:] - JE[nu:] * sc[:, None]).max() < 1e-12 * np.abs(JL[nu:]).max()
+
+
+@pytest.mark.parametrize("ends", ["clamp", "mirror"])
+def test_sparse_jacobian_is_the_derivative_of_the_residual(nh10, ends):
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(24.0), 6, 64, ends=ends, basis="elements")
+    rng = np.random.default_rng(2)
+    x = _perturbed(cell, rng, 1e-3)
+    R, J = cell.residual_and_jacobian(x)
+    assert np.abs(cell.residual(cell.uniform_state())).max() < 1e-13  # the exact cylinder
+    Jd = J.toarray()
+    assert J.nnz < 0.2 * cell.n_dof**2  # block banded
+    for _ in range(3):
+        d = rng.standard_normal(cell.n_dof)
+        # central differences, Richardson-extrapolated: O(e^4) (the graded layers are short, so
+        # the residual's third derivatives are large there)
+        c1, c2 = ((cell.residual(x + e * d) - cell.residual(x - e * d)) / (2 * e) for e in (1e-5, 5e-6))
+        fd = (4 * c2 - c1) / 3
+        assert np.abs(fd - J @ d).max() < 1e-8 * np.abs(fd).max()
+    nu = cell.offsets["p"]
+    assert np.abs(Jd[:nu, :nu] - Jd[:nu, :nu].T).max() < 1e-12 * np.abs(Jd).max()  # a Hessian
+    assert np.array_equal(cell.constraint_jacobian(x).toarray(), Jd[nu:, :nu])
+    # the cached sparsity pattern: a second assembly at another state is the same as a fresh cell's
+    x2 = _perturbed(cell, rng, 1e-3)
+    fresh = AxisymmetricCell(nh10, AxialMap.uniform(24.0), 6, 64, ends=ends, basis="elements")
+    assert np.array_equal(cell.jacobian(x2).toarray(), fresh.jacobian(x2).toarray())
+
+
+# --------------------------------------------------------------------------- the paper's domain
+_PAPER_KW = dict(Oh=1.0, length=10.0, boundary="paper", n=6, amplitude=0.05, mode=2, t_end=5.0, steady_tol=0.0,
+                 dt=0.05, space_tol=1e3)
+
+
+@pytest.fixture(scope="module")
+def lobatto_reference(nh10):
+    """The transient on the global Lobatto basis, converged to ~5e-13 at N = 48 (see
+    test_axisymmetric_dynamics)."""
+    return nh10.evolve(N=48, **_PAPER_KW)
+
+
+def test_elements_reproduce_the_lobatto_run_of_the_paper_domain(nh10, lobatto_reference):
+    """The clamped domain on graded spectral elements: the clamp, the volume 2L and the energy law
+    hold, and the transient converges to the Lobatto one (measured h errors 4.8e-8, 6.8e-9, 3.7e-10
+    at N = 32, 48, 64)."""
+    ref = lobatto_reference
+    errs = {}
+    for N in (32, 48, 64):
+        r = nh10.evolve(N=N, basis="elements", N_max=N, **_PAPER_KW)
+        assert r.status == "t_end" and r.params["basis"] == "elements" and r.stats["final_grid"] == [6, N]
+        assert np.abs(r.snapshot_h[:, -1] - 1.0).max() < 1e-14  # h = h0 at the clamp
+        assert np.abs(r.volume - 20.0).max() < 1e-10 * 20.0
+        E = r.energy
+        assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max()) and E[-1] < E[0]
+        errs[N] = np.abs(r.h - ref.h).max()
+    assert errs[64] < 2e-9 and errs[48] < 0.5 * errs[32] and errs[64] < 0.2 * errs[48]
+
+
+def test_grading_at_the_clamp_is_what_makes_elements_converge(nh10, lobatto_reference, monkeypatch):
+    """The corner of the clamped section and the free surface is singular: on equal elements the
+    error decays only algebraically and is 400x larger at N = 64 (measured 1.5e-7 against 3.7e-10)."""
+    graded = nh10.evolve(N=64, basis="elements", N_max=64, **_PAPER_KW)
+    monkeypatch.setattr(se, "CLAMP_LAYERS", 0)
+    equal = nh10.evolve(N=64, basis="elements", N_max=64, **_PAPER_KW)
+    e_g = np.abs(graded.h - lobatto_reference.h).max()
+    e_u = np.abs(equal.h - lobatto_reference.h).max()
+    assert e_u > 50 * e_g
+
+
+def test_elements_run_resumes_bit_for_bit(nh10, tmp_path):
+    kw = dict(_PAPER_KW, N=32, basis="elements", N_max=32, t_end=2.0)
+    full = nh10.evolve(**kw)
+    part = nh10.evolve(output=tmp_path / "el.h5", max_steps=17, **kw)
+    assert part.status == "max_steps"
+    res = nh10.evolve(output=tmp_path / "el.h5", restart=tmp_path / "el.h5", **kw)
+    assert np.array_equal(res.r_max, full.r_max) and np.array_equal(res.h, full.h)
+    assert ce.read_result(tmp_path / "el.h5").params["basis"] == "elements"
+
+
+def test_elements_adapt_on_the_paper_domain(nh10):
+    """With a space_tol the element run refines (N -> 1.25 N in whole elements) or rebuilds its map;
+    the tail ends within space_tol and the invariants hold through the transfers."""
+    r = nh10.evolve(**dict(_PAPER_KW, N=16, basis="elements", space_tol=1e-6, dt=None, t_end=10.0))
+    assert r.remaps and r.status == "t_end"
+    assert all(rec["to"][1] % 8 == 0 for rec in r.remaps)
+    assert r.error_estimate <= 1e-6
+    assert np.abs(r.snapshot_h[:, -1] - 1.0).max() < 1e-14
+    assert np.abs(r.volume - 20.0).max() < 1e-10 * 20.0
+
+
+@pytest.mark.parametrize("kw,match", [(dict(N=36), "multiple of 8"), (dict(N=32, N_max=100), "N_max=100"),
+                                      (dict(N=32, symmetric=False, boundary="periodic"), "basis")])
+def test_elements_bad_input(nh10, kw, match):
+    with pytest.raises(ValueError, match=match):
+        nh10.evolve(**{**_PAPER_KW, "basis": "elements", **kw})
