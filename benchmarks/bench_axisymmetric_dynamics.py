@@ -26,7 +26,11 @@ Then the linear growth rate measured from a 1e-6 mode (q = 2 pi / L) against the
 
 Last, the paper's clamped domain (``boundary="paper"``, -L..L with L = 12, alpha = 10, Oh = 1, 5 %
 of mode 2, to t = 30 with a fixed step 0.1: a transient, the clamp loaded): the error of the final
-r_max against a fixed uniform-map run at N = 160, for the adaptive run (``space_tol``) and for fixed uniform maps.
+r_max against a fixed uniform-map run at N = 160, for the adaptive run (``space_tol``) and for fixed uniform maps,
+on the global Lobatto basis and on spectral elements (``basis="elements"``: degree 8, graded at the clamp,
+refined locally).  Then the cost of one Newton matrix (assembly + LU) against the number of unknowns:
+dense LAPACK on the global basis, sparse SuperLU on the elements -- what decides whether the
+paper's L = 100 is reachable (its run: benchmarks/bench_fig1.py).
 Benchmarks are not tests: nothing is asserted.
 """
 
@@ -65,7 +69,8 @@ def main(quick=False):
     cases = [("capelastic", dict(n=8, N=32, space_tol=1e-4, rtol=1e-3)),
              ("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3)),
              ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3)),
-             ("lobatto", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3, basis="lobatto"))]
+             ("lobatto", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3, basis="lobatto")),
+             ("elements", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3, basis="elements"))]
     if not quick:
         cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4)),
                   ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL)),
@@ -109,6 +114,7 @@ def main(quick=False):
     print(f"\nlinear growth rate at q = {q:.6f}: measured {rate:.7f}, eigenproblem {exact:.7f} "
           f"(relative error {abs(rate - exact) / exact:.1e}; the quoted peer: 6e-4), {wall:.1f} s")
     paper_domain(quick)
+    linear_algebra_scaling(quick)
 
 
 def paper_domain(quick=False):
@@ -124,7 +130,11 @@ def paper_domain(quick=False):
     print(f"{'method':12s} {'settings':26s} {'time s':>8s} {'error':>9s} {'final (n, N)':>12s} {'rebuilds':>8s} "
           f"{'tail':>8s}")
     cases = [("capelastic", dict(N=24, space_tol=1e-5)), ("capelastic", dict(N=24, space_tol=1e-6)),
-             ("uniform map", dict(N=64, space_tol=1.0)), ("uniform map", dict(N=96, space_tol=1.0))]
+             ("uniform map", dict(N=64, space_tol=1.0)), ("uniform map", dict(N=96, space_tol=1.0)),
+             ("elements", dict(N=32, space_tol=1e-6, basis="elements")),
+             ("elements", dict(N=32, space_tol=1e-7, basis="elements")),
+             ("elem. fixed", dict(N=64, space_tol=1.0, basis="elements")),
+             ("elem. fixed", dict(N=96, space_tol=1.0, basis="elements"))]
     if not quick:
         cases.insert(2, ("capelastic", dict(N=24, space_tol=1e-7)))
     for name, c in cases:
@@ -135,9 +145,36 @@ def paper_domain(quick=False):
             print(f"{name:12s} {str(c):26s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:80]}")
             continue
         wall = time.perf_counter() - t0
-        label = ", ".join(f"{k}={v:g}" for k, v in c.items())
+        label = ", ".join(f"{k}={v:g}" for k, v in c.items() if k != "basis")
         print(f"{name:12s} {label:26s} {wall:8.1f} {abs(r.final_r_max - ref.final_r_max):9.2e} "
               f"{str(tuple(r.stats['final_grid'])):>12s} {len(r.remaps):8d} {r.error_estimate:8.1e}")
+
+
+def linear_algebra_scaling(quick=False):
+    """Seconds for one reduced Newton matrix (assembly + LU factorisation) of the paper's domain
+    (alpha = 50, n = 8) against the number of unknowns: dense on the global Lobatto basis, sparse
+    on spectral elements; and the fill of the sparse factors."""
+    from capelastic.numerics.mechanics import factorise
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
+    from capelastic.models.axisymmetric_grid import AxialMap
+
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 50.0)
+    print("\none Newton matrix of the paper's domain (alpha = 50, L = 100, n = 8): assembly + LU")
+    print(f"{'basis':9s} {'N':>6s} {'unknowns':>9s} {'assemble s':>10s} {'LU s':>8s} {'nnz(A)':>10s} {'nnz(LU)':>10s}")
+    sizes = [("lobatto", N) for N in ((64, 128, 256) if quick else (64, 128, 256, 384))]
+    sizes += [("elements", N) for N in ((256, 1024, 4096) if quick else (256, 1024, 2048, 4096, 8192))]
+    for basis, N in sizes:
+        run = Run(m, 1.0, AxialMap.uniform(200.0), 8, N, "clamp", basis)
+        y = _initial_state(run, *_perturbation(N, 0.01, None, 1)[:2])
+        run.dyn.newton_matrix(y, 10.0)  # the sparsity pattern is cached per cell
+        t0 = time.perf_counter()
+        A, _ = run.dyn.newton_matrix(y, 10.0)
+        t1 = time.perf_counter()
+        lu = factorise(A)
+        t2 = time.perf_counter()
+        nnz = A.nnz if hasattr(A, "nnz") else A.size
+        fill = lu.lu.L.nnz + lu.lu.U.nnz if basis == "elements" else A.size
+        print(f"{basis:9s} {N:6d} {A.shape[0]:9d} {t1 - t0:10.3f} {t2 - t1:8.3f} {nnz:10d} {fill:10d}")
 
 
 if __name__ == "__main__":

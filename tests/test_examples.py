@@ -363,3 +363,20 @@ def test_full_dynamics_domains(tmp_path_factory):
     assert np.abs(full.volume - L).max() < 1e-10 * L
     assert np.abs(full.h - full.h[::-1]).max() > 1e-3 and full.final_r_max > 1.0 > full.final_r_min
     assert np.abs(full.snapshot_h[:, 0] - full.snapshot_h[:, -1]).max() < 1e-10  # z = 0 and L: one point
+
+
+def test_fig1_paper_domain(tmp_path_factory):
+    """The quick path (L = 20, alpha = 10, spectral elements): the clamp holds h = h0, the volume is
+    2L, the energy decays, the thread has formed; a second call reads the finished file back."""
+    out = tmp_path_factory.mktemp("fig1_paper_domain") / "fig1_paper_domain.png"
+    mod = load("fig1_paper_domain")
+    r = mod.main(out=str(out), quick=True)["runs"][10.0]
+    assert out.stat().st_size > 10_000
+    assert r.status == "t_end" and r.params["basis"] == "elements" and r.params["boundary"] == "paper"
+    assert np.abs(r.snapshot_h[:, -1] - 1.0).max() < 1e-13
+    assert np.abs(r.volume - 40.0).max() < 1e-10 * 40.0
+    E = r.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max()) and E[-1] < E[0]
+    assert r.final_r_min < 0.9 < 1.1 < r.final_r_max and r.error_estimate <= r.tolerance
+    again = mod.main(out=str(out), quick=True)["runs"][10.0]
+    assert np.array_equal(again.h, r.h) and again.path == str(out.with_name("fig1_paper_domain_alpha10.h5"))

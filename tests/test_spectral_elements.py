@@ -200,15 +200,28 @@ def test_elements_run_resumes_bit_for_bit(nh10, tmp_path):
     assert ce.read_result(tmp_path / "el.h5").params["basis"] == "elements"
 
 
-def test_elements_adapt_on_the_paper_domain(nh10):
-    """With a space_tol the element run refines (N -> 1.25 N in whole elements) or rebuilds its map;
-    the tail ends within space_tol and the invariants hold through the transfers."""
-    r = nh10.evolve(**dict(_PAPER_KW, N=16, basis="elements", space_tol=1e-6, dt=None, t_end=10.0))
+def test_elements_refine_locally_and_resume_through_a_refinement(nh10, tmp_path):
+    """With a space_tol the element run halves the elements whose own tail is too large (the map is
+    kept); the tail ends within space_tol, the invariants hold through the transfers, and a run
+    stopped after a refinement resumes bit for bit (the element ends are in the checkpoint)."""
+    kw = dict(_PAPER_KW, N=16, basis="elements", space_tol=1e-6, dt=None, t_end=10.0)
+    r = nh10.evolve(**kw)
     assert r.remaps and r.status == "t_end"
-    assert all(rec["to"][1] % 8 == 0 for rec in r.remaps)
+    rec = r.remaps[0]
+    assert rec["map_kept"] and 0 < rec["split"] < rec["from"][1] // 8  # local: not every element
+    assert rec["to"][1] == rec["from"][1] + 8 * rec["split"]
+    assert rec["tails_after"]["axial"] <= 0.5e-6 < rec["tails_before"]["axial"]
     assert r.error_estimate <= 1e-6
     assert np.abs(r.snapshot_h[:, -1] - 1.0).max() < 1e-14
     assert np.abs(r.volume - 20.0).max() < 1e-10 * 20.0
+    E = r.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max())
+    part = nh10.evolve(output=tmp_path / "ref.h5", max_steps=rec["step"] + 10, **kw)
+    assert part.remaps and part.stats["final_grid"] == rec["to"]
+    res = nh10.evolve(output=tmp_path / "ref.h5", restart=tmp_path / "ref.h5", **kw)
+    assert np.array_equal(res.r_max, r.r_max) and np.array_equal(res.h, r.h)
+    with pytest.raises(ce.CheckpointError, match="element ends"):
+        nh10.evolve(output=tmp_path / "ref.h5", restart=tmp_path / "ref.h5", **dict(kw, basis="lobatto"))
 
 
 @pytest.mark.parametrize("kw,match", [(dict(N=36), "multiple of 8"), (dict(N=32, N_max=100), "N_max=100"),

@@ -210,9 +210,14 @@ class AxisymmetricCell:
         z = Z there); the end s = 0 is then a mirror plane.  "none": the whole period
         0 <= Z < L on the full-period Fourier grid (:class:`~capelastic.numerics.fourier.PeriodicGrid`),
         no symmetry assumed.
-    basis : {"fourier", "lobatto"}
+    basis : {"fourier", "lobatto", "elements"}
         Axial basis: the mirror-folded Fourier grid (both ends mirror planes; the default for
-        periodic threads) or the Legendre-Gauss-Lobatto grid (any ``ends``; "clamp" needs it).
+        periodic threads), the Legendre-Gauss-Lobatto grid (a mirror or a clamped end; the default
+        for "clamp"), or spectral elements (:class:`~capelastic.numerics.spectral_elements.ElementGrid`,
+        the same ends: a local basis, sparse matrices, for long domains).
+    edges : array_like, optional
+        Element ends in s of a locally refined element grid (``basis="elements"``; K + 1 values
+        with N = 8 K).
 
     Notes
     -----
@@ -224,7 +229,7 @@ class AxisymmetricCell:
     """
 
     def __init__(self, model, amap: AxialMap, n: int, N: int, p_cut: int = 2, ends: str = "mirror",
-                 basis: str | None = None):
+                 basis: str | None = None, edges=None):
         import math
 
         from ..numerics.lobatto import LobattoGrid
@@ -238,7 +243,10 @@ class AxisymmetricCell:
         self.map = amap
         self.L = amap.L
         basis = axial_basis(ends, basis)
-        grids = {"lobatto": lambda: LobattoGrid(N, right=ends), "elements": lambda: ElementGrid(N, right=ends),
+        if edges is not None and basis != "elements":
+            raise ValueError(f"edges are the element ends of basis='elements', not of basis={basis!r}")
+        grids = {"lobatto": lambda: LobattoGrid(N, right=ends),
+                 "elements": lambda: ElementGrid(N, right=ends, edges=edges),
                  "fourier": lambda: PeriodicGrid(N) if ends == "none" else MirrorGrid(N)}
         self.grid = g = grids[basis]()
         #: local axial basis: sparse operators and matrices (assembled element by element)
@@ -580,7 +588,6 @@ class AxisymmetricCell:
     def _element_pattern(self, keys, row0, nrow, ncol):
         """(kept entries, entry -> CSR slot, indptr, indices, pressure-row factor per entry) of the
         element blocks of ``keys`` (see :meth:`_assemble_elements`)."""
-        g = self.grid
         op = {"b": "Ie", "w": "Eo", "p": "Pc"}
         rows, cols, fac = [], [], []
         prw = (-1.0 / self.p_row_weight).ravel()

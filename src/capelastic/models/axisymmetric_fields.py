@@ -38,7 +38,8 @@ import numpy as np
 from ..numerics.polynomials import lagrange_matrices
 from .axisymmetric_cell import kinematics
 
-__all__ = ["FieldEvaluator", "diagnostics", "tension", "eshelby", "resolution_tails", "transfer", "map_from_state"]
+__all__ = ["FieldEvaluator", "diagnostics", "tension", "eshelby", "resolution_tails", "element_tails", "transfer",
+           "map_from_state"]
 
 
 class FieldEvaluator:
@@ -225,6 +226,20 @@ def resolution_tails(cell, x) -> dict:
     return {"radial": rad, "axial": ax}
 
 
+def element_tails(cell, x) -> np.ndarray:
+    """Axial tail of every element of a spectral-element cell: the largest coefficient of its two
+    highest Legendre degrees over b and w (all radial nodes), relative as in
+    :func:`resolution_tails` (whose ``axial`` value is the largest of these)."""
+    g = cell.grid
+    f = cell.unpack(x)
+    out = np.zeros(g.K)
+    for key, floor in (("b", 0.0), ("w", 1e-8 * cell.L)):
+        a = np.abs(g.even_series(f[key].T, end=0.5).T if key == "b" else g.odd_series(f[key].T).T)
+        top = np.max(a.reshape(a.shape[0], g.K, g.p + 1)[:, :, g.p - 1:], axis=(0, 2))
+        out = np.maximum(out, top / max(np.max(a), floor))
+    return out
+
+
 def transfer(cell_from: "AxisymmetricCell", x_from, cell_to: "AxisymmetricCell", rates: bool = False) -> np.ndarray:
     r"""Interpolate a state to another discretisation in the *reference* coordinates (R, Z).
 
@@ -242,8 +257,12 @@ def transfer(cell_from: "AxisymmetricCell", x_from, cell_to: "AxisymmetricCell",
         s = np.tile(s_src, (len(nodes), 1))
         if key == "w":
             out[key] = fe.ev_sin("w", s[:, gt.odd_nodes])
+        elif key == "b":
+            out[key] = fe.ev_cos(key, s[:, gt.even_nodes])
         else:
-            out[key] = fe.ev_cos(key, s[:, gt.even_nodes] if key == "b" else s)
+            if hasattr(gt, "interior_points"):  # a discontinuous pressure: each element's own points
+                s = np.tile(cell_from.s_of_Z(cell_to.Z_of_s(gt.interior_points())), (len(nodes), 1))
+            out[key] = fe.ev_cos(key, s)
     return cell_to.pack(out["b"], out["w"], cell_to.pressure_modes(out["p"]))
 
 

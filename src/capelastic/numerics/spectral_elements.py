@@ -77,7 +77,7 @@ class ElementGrid:
     sparse = True
 
     def __init__(self, N: int, right: str = "clamp", p: int = ELEMENT_DEGREE, layers: int | None = None,
-                 ratio: float | None = None):
+                 ratio: float | None = None, edges=None):
         N, p = int(N), int(p)
         if p < 4:
             raise ValueError(f"p={p!r} is outside the admissible range p >= 4 (element degree)")
@@ -97,14 +97,22 @@ class ElementGrid:
         self.layers, self.ratio = m, float(ratio)
         x, w, D = lobatto_nodes(p)
         self.x = x.copy()
-        # K - m + 1 equal slots; at a clamp the last one is split geometrically into m + 1 elements
-        # (sizes a(1 - r), a r (1 - r), ..., a r^m): the corner of the clamped section and the free
-        # surface is singular, and on equal elements its error spreads over the whole cell
-        # (measured, see the module docstring)
-        a = np.pi / (K - m)
-        edges = a * np.arange(K - m + 1)
-        if m:
-            edges = np.concatenate([edges[:-1], np.pi - a * ratio ** np.arange(1, m + 1), [np.pi]])
+        if edges is None:
+            # K - m equal slots; at a clamp the last one is split geometrically into m + 1 elements
+            # (sizes a(1 - r), a r (1 - r), ..., a r^m): the corner of the clamped section and the free
+            # surface is singular, and on equal elements its error spreads over the whole cell
+            # (measured, see the module docstring)
+            a = np.pi / (K - m)
+            edges = a * np.arange(K - m + 1)
+            if m:
+                edges = np.concatenate([edges[:-1], np.pi - a * ratio ** np.arange(1, m + 1), [np.pi]])
+        else:  # given element ends (a locally refined grid)
+            edges = np.array(edges, dtype=float)
+            if edges.shape != (K + 1,) or not (np.all(np.diff(edges) > 0) and edges[0] == 0.0
+                                                and abs(edges[-1] - np.pi) < 1e-14):
+                raise ValueError(f"edges: K + 1 = {K + 1} increasing element ends from 0 to pi are needed "
+                                 f"(got {edges.shape[0] if edges.ndim == 1 else edges.shape} values)")
+            self.layers = 0
         edges[0], edges[-1] = 0.0, np.pi
         self.edges = edges
         h = np.diff(edges)
@@ -146,6 +154,21 @@ class ElementGrid:
     def __repr__(self):
         return f"ElementGrid(N={self.N}, p={self.p}, K={self.K}, right={self.right!r})"
 
+    def split(self, flags) -> np.ndarray:
+        """Element ends of the grid with every flagged element halved (in s): the nested, locally
+        refined grid (a field of this grid is exactly a field of the refined one)."""
+        flags = np.asarray(flags, dtype=bool)
+        mids = 0.5 * (self.edges[:-1] + self.edges[1:])[flags]
+        return np.sort(np.concatenate([self.edges, mids]))
+
+    def interior_points(self, inset: float = 1e-12) -> np.ndarray:
+        """The quadrature points moved into their own element by ``inset`` of its size: where a
+        discontinuous field (the pressure) is sampled element by element, an element end would
+        otherwise read the neighbour's value."""
+        e = np.repeat(np.arange(self.K), self.p + 1)
+        lo, hi = self.edges[e] + inset * self.h[e], self.edges[e + 1] - inset * self.h[e]
+        return np.clip(self.s, lo, hi)
+
     # ------------------------------------------------------------------ element structure
     def _global(self, Lmat, field):
         """Sparse (quadrature points x unknowns) operator of the element-local matrix ``Lmat``
@@ -162,8 +185,9 @@ class ElementGrid:
 
     def local(self, name: str, n_pressure: int | None = None):
         """(element matrices, unknown indices): the operator ``name`` ("Ie", "De", "Eo", "Do", "Pc")
-        on each element, (K, p + 1, nloc) (a broadcast view where all elements share it), and the index of each element's local column among the
-        field's unknowns, (K, nloc), -1 where the column is not an unknown (a fixed end value).
+        on each element, (K, p + 1, nloc) (a broadcast view where all elements share it), and the
+        index of each element's local column among the field's unknowns, (K, nloc), -1 where the
+        column is not an unknown (a fixed end value).
         "Pc" (the pressure modes) needs ``n_pressure``, the modes per element."""
         if name == "Pc":
             m = int(n_pressure)

@@ -22,8 +22,9 @@ def add_arguments(p):
                    "(default 1e-6)")
     p.add_argument("--boundary", choices=["periodic", "paper"], default="periodic",
                    help="periodic cell (default) or the paper's Fig. 1 domain -L..L, clamped at z = +-L")
-    p.add_argument("--basis", choices=["fourier", "lobatto"], default=None,
-                   help="axisymmetric: axial basis (default Fourier for periodic, Lobatto for paper)")
+    p.add_argument("--basis", choices=["fourier", "lobatto", "elements"], default=None,
+                   help="axisymmetric: axial basis (default Fourier for periodic, Lobatto for paper; elements: "
+                        "spectral elements, sparse, for long domains such as the paper's L = 100)")
     p.add_argument("--full-period", action="store_true",
                    help="axisymmetric: compute the whole period, no mirror symmetry assumed (a random start "
                         "then has random phases)")

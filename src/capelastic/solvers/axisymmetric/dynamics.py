@@ -35,7 +35,7 @@ import scipy.sparse as sps
 from ...errors import AdmissibilityError, CheckpointError, ConvergenceError
 from ...models.axisymmetric_cell import AxisymmetricCell, axial_basis
 from ...models.axisymmetric_dynamics import AxisymmetricDynamics
-from ...models.axisymmetric_fields import FieldEvaluator, map_from_state, resolution_tails, transfer
+from ...models.axisymmetric_fields import FieldEvaluator, element_tails, map_from_state, resolution_tails, transfer
 from ...models.axisymmetric_grid import AxialMap
 from ...numerics import bdf2
 from ...numerics.mechanics import ReducedNewton, factorise
@@ -62,6 +62,9 @@ ROUNDING_FLOOR = 1e-11
 #: A rebuilt map at a raised N must bring the axial tail to this fraction of space_tol (at the
 #: current N, below space_tol suffices: N is raised only when the map alone cannot do it).
 REMAP_MARGIN = 0.5
+#: Spectral elements are refined locally: every element whose own tail exceeds this fraction of
+#: space_tol is halved (its tail then falls by ~2^-(p-1); the others need not wait for the next check).
+REFINE_FRACTION = 0.1
 _DIAG_SPEC = {
     "t": ("sqrt(rho h0^3/gamma)", "time after each accepted step"),
     "dt": ("sqrt(rho h0^3/gamma)", "step size"),
@@ -79,9 +82,10 @@ _DIAG_SPEC = {
 class Run:
     """The discretisation of a run at one moment: cell (map, n, N), dynamics and Newton matrix."""
 
-    def __init__(self, model, Oh, amap: AxialMap, n: int, N: int, ends: str = "mirror", basis: str | None = None):
+    def __init__(self, model, Oh, amap: AxialMap, n: int, N: int, ends: str = "mirror", basis: str | None = None,
+                 edges=None):
         self.model, self.Oh, self.ends = model, float(Oh), ends
-        self.cell = AxisymmetricCell(model, amap, n, N, ends=ends, basis=basis)
+        self.cell = AxisymmetricCell(model, amap, n, N, ends=ends, basis=basis, edges=edges)
         self.basis = self.cell.basis
         self.dyn = AxisymmetricDynamics(self.cell, Oh)
         self.newton = ReducedNewton(self.dyn.newton_matrix, self.dyn.nu, self.dyn.np_)
@@ -90,6 +94,11 @@ class Run:
     @property
     def map_coefficients(self) -> np.ndarray:
         return self.cell.map.coefficients
+
+    @property
+    def edges(self):
+        """Element ends in s (spectral elements), else None."""
+        return self.cell.grid.edges if self.basis == "elements" else None
 
     def callbacks(self):
         dyn = self.dyn
@@ -328,6 +337,8 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
     space_tol: each rebuild would otherwise be followed by the same steady state again).
     Otherwise one notch fewer nodes (down to ``N_min``) is tried first and kept if its tail is
     below REMAP_MARGIN space_tol: N needed in the transient is not kept for the rest of the run."""
+    if run.basis == "elements":
+        return _refine_elements(run, y, space_tol, N_max, t, step, remaps)
     tails = run.tails(y)
     if tails["axial"] <= space_tol:
         return run, None
@@ -391,6 +402,41 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
     return new, ynew
 
 
+def _refine_elements(run: Run, y, space_tol, N_max, t, step, remaps: list):
+    """h-refinement of a spectral-element run (instead of map rebuilds): while the axial tail
+    exceeds space_tol, halve every element whose own tail exceeds REFINE_FRACTION space_tol and
+    transfer the state (exact on the nested grid, then projected onto the refined constraint
+    rows), until the tail is within REMAP_MARGIN space_tol.  The map is kept.  Elements are never
+    merged (N_max bounds the growth)."""
+    tails = run.tails(y)
+    if tails["axial"] <= space_tol:
+        return run, None
+    rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "tails_before": tails, "split": 0}
+    cur, ycur = run, y
+    p = cur.cell.grid.p
+    while True:
+        flags = element_tails(cur.cell, cur.dyn.x_of(ycur)) > REFINE_FRACTION * space_tol
+        N = (cur.cell.grid.K + int(flags.sum())) * p
+        if N > N_max:
+            raise ConvergenceError(
+                f"the elements cannot follow the thread at t={t:.6g}: halving the {int(flags.sum())} elements above "
+                f"{REFINE_FRACTION:g} space_tol needs N = {N} > N_max = {N_max} (axial tail {tails['axial']:.3g}, "
+                f"space_tol={space_tol:.3g}): raise N_max or space_tol", {"t": float(t), "tails": tails, "N": cur.N})
+        new = Run(cur.model, cur.Oh, cur.cell.map, cur.n, N, cur.ends, "elements", edges=cur.cell.grid.split(flags))
+        ynew = _transferred(cur, new, ycur)
+        if ynew is None:
+            raise ConvergenceError(f"the state at t={t:.6g} cannot be transferred to the refined elements "
+                                   f"(N = {N}): its projection onto J = 1 fails", {"t": float(t), "N": N})
+        rec["split"] += int(flags.sum())
+        cur, ycur = new, ynew
+        tails = cur.tails(ycur)
+        if tails["axial"] <= REMAP_MARGIN * space_tol:
+            break
+    rec.update({"to": [cur.n, cur.N], "tails_after": tails, "map_kept": True})
+    remaps.append(rec)
+    return cur, ycur
+
+
 def _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo):
     return {"y": (yn, "mixed", "current state [u, v, a, p]"),
             "y_prev": (ym1, "mixed", "previous accepted state (BDF2 history)"),
@@ -398,7 +444,8 @@ def _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo):
             "tinfo": (tinfo, "sqrt(rho h0^3/gamma)", "[t_n, t_(n-1), next step size, a0/dt of the Newton matrix]"),
             "iinfo": (iinfo, "1", "[history length, accepted, rejected, Newton iterations, factorisations]"),
             "grid": (np.array([run.n, run.N], dtype=np.int64), "1", "(n, N) of the current discretisation"),
-            "map": (run.map_coefficients, "h0", "Chebyshev coefficients of the current axial map Z(s)")}
+            "map": (run.map_coefficients, "h0", "Chebyshev coefficients of the current axial map Z(s)"),
+            **({} if run.edges is None else {"edges": (run.edges, "1", "element ends in s (spectral elements)")})}
 
 
 def _write_checkpoint(ef, arrays, extra):
@@ -415,6 +462,7 @@ def _peek_checkpoint(path):
         c = f[name]
         grid = np.array(c["grid"], dtype=np.int64)
         nmap = int(c["map"].shape[0])
+        nedges = int(c["edges"].shape[0]) if "edges" in c else None
         has = {k for k in ("basis", "symmetric") if k in f.attrs}
     except (KeyError, OSError, ValueError, TypeError) as exc:
         raise CheckpointError(f"{path}: holds no readable checkpoint ({exc})") from None
@@ -422,7 +470,7 @@ def _peek_checkpoint(path):
         f.close()
     if grid.shape != (2,):
         raise CheckpointError(f"{path}: checkpoint grid has shape {grid.shape}, expected (2,)")
-    return int(grid[0]), int(grid[1]), nmap, has
+    return int(grid[0]), int(grid[1]), nmap, has, nedges
 
 
 def _alias(name, value, alias, alias_value, default):
@@ -579,25 +627,34 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     prior_snaps: list = []
     remaps: list = []
     if restart is not None:
-        nn, NN, nmap, has = _peek_checkpoint(restart)
+        nn, NN, nmap, has, nedges = _peek_checkpoint(restart)
         # files of earlier versions hold no "basis" / "symmetric": they are Fourier runs of a half cell
         old = {"basis": "fourier", "symmetric": True}
         want = {k: v for k, v in params.items() if k in has or k not in old or v != old[k]}
+        if (nedges is not None) != (basis == "elements"):
+            raise CheckpointError(f"{restart}: checkpoint {'holds' if nedges else 'holds no'} element ends; this run "
+                                  f"has basis={basis!r}")
+        if nedges is not None and nedges != NN // ELEMENT_DEGREE + 1:
+            raise CheckpointError(f"{restart}: checkpoint has {nedges} element ends for N = {NN}")
+        # the probe only sizes the state: uniform elements have the same unknowns as refined ones
         probe = Run(model, Oh, AxialMap.uniform(Lc), nn, NN, ends, basis)
         ntot = probe.dyn.n
         ck = read_checkpoint(restart, _KIND, want=want, material=model.material,
                              shapes={"y": ((ntot,), float), "y_prev": ((ntot,), float), "y_jac": ((ntot,), float),
                                      "tinfo": ((4,), float), "iinfo": ((5,), np.int64), "grid": ((2,), np.int64),
-                                     "map": ((nmap,), float)}, snapshot_fields=fields)
+                                     "map": ((nmap,), float),
+                                     **({} if nedges is None else {"edges": ((nedges,), float)})},
+                             snapshot_fields=fields)
         a = ck["arrays"]
         extra = ck["extra"]
         for kk, v in settings.items():
             if kk in extra and float(extra[kk]) != float(v):
                 raise CheckpointError(f"{restart}: checkpoint was written with {kk}={extra[kk]!r}, this run has {v!r}")
         try:
-            run = Run(model, Oh, AxialMap(Lc, a["map"]), nn, NN, ends, basis)
+            run = Run(model, Oh, AxialMap(Lc, a["map"]), nn, NN, ends, basis,
+                      edges=a["edges"] if nedges is not None else None)
         except ValueError as exc:
-            raise CheckpointError(f"{restart}: checkpoint map is not a valid axial map ({exc})") from None
+            raise CheckpointError(f"{restart}: checkpoint map or element ends are not valid ({exc})") from None
         yn, ym1, yJ, tinfo, iinfo = a["y"], a["y_prev"], a["y_jac"], a["tinfo"], a["iinfo"]
         probe_out = np.zeros(run.dyn.n)
         if run.dyn.rhs(yn, probe_out) == 0:

@@ -1,0 +1,130 @@
+"""The paper's Fig. 1 with the full axisymmetric dynamics: L = 100, a random start, the stationary pattern.
+
+The paper's set-up (section "Numerical solution"): the domain -L..L with L = 100, symmetric about
+z = 0 (``symmetry``) and clamped at z = +-L (``1Dbasic``: no slip, h = h0), Oh = 1, from a small
+random perturbation of the cylinder to its stationary pattern, for alpha = 10, 50, 100 and 500.
+Here ``AxisymmetricModel.evolve(boundary="paper", basis="elements")``: degree-8 spectral elements
+along the axis (sparse matrices, graded at the clamp, halved locally wherever the thread needs it),
+8 radial nodes, a 1 % random start (seed 1, mirror-symmetric about z = 0 like the paper's domain).
+
+Plotted like the paper: the profiles mirrored about the axis (z from -L to L), stacked by alpha;
+and the phase map of the slender model (Fig. 3) with the final thread radii and bead radii of these
+runs as green squares ("full dynamics").
+
+"Stationary" is ``steady_tol`` on the largest generalised velocity and acceleration (1e-6 here):
+on L = 100 the last stage is the slow drift of beads and threads, which ``steady_tol=1e-7`` would
+follow for thousands of time units more without a visible change of the pattern.
+
+Each run writes ``fig1_paper_domain_alpha<a>.h5`` next to the PNG (parameters, versions, units,
+snapshots every 25 time units, checkpoints): a run stopped by ``--wall-time`` (or killed) resumes
+from its file on the next call, and a finished file is read back instead of recomputed.
+
+Run time (2 cores, 2026-12-18): see docs/examples.md (alpha = 50: the issue's 10-minute goal).
+``--quick`` (L = 20, alpha = 10, to t = 40: about 10 s) is what the tests use.
+
+Usage:  python examples/fig1_paper_domain.py [out.png] [--quick] [--alpha A] [--wall-time S]
+Import: ``main(out=None, quick=False, alphas=None, wall_time=None) -> dict``.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import capelastic as ce
+
+# --------------------------------------------------------------------------- Parameters
+OH = 1.0
+L_PAPER, L_QUICK = 100.0, 20.0
+ALPHAS = (10.0, 50.0, 100.0, 500.0)
+RUN = dict(n=8, N=400, amplitude=0.01, mode=None, seed=1, space_tol=1e-5, rtol=1e-3, steady_tol=1e-6,
+           N_max=16384, snapshot_dt=25.0, checkpoint_every=20)
+QUICK = dict(n=8, N=32, amplitude=0.05, mode=None, seed=1, space_tol=1e-5, rtol=1e-3, t_end=100.0, steady_tol=0.0,
+             snapshot_dt=10.0)
+DEFAULT_OUT = "fig1_paper_domain.png"
+
+# --------------------------------------------------------------------------- Material
+material = ce.NeoHookean()
+
+
+def run_alpha(alpha, path: Path, quick=False, wall_time=None):
+    """One run of the paper's set-up at ``alpha``: read back if its file is finished, resumed if it
+    was stopped, computed otherwise."""
+    # ----------------------------------------------------------------------- Model
+    model = ce.AxisymmetricModel(material, alpha)
+    kw = dict(Oh=OH, length=L_QUICK if quick else L_PAPER, boundary="paper", basis="elements",
+              **(QUICK if quick else RUN))
+    # ----------------------------------------------------------------------- Solve
+    if path.exists():
+        done = ce.read_result(path)
+        if done.status in ("steady", "t_end"):
+            return done
+        return model.evolve(output=path, restart=path, wall_time=wall_time, **kw)
+    return model.evolve(output=path, wall_time=wall_time, **kw)
+
+
+def main(out=None, quick=False, alphas=None, wall_time=None) -> dict:
+    """Run (or read back) the paper's Fig. 1 set-up for ``alphas`` and plot it; returns
+    ``{alpha: AxisymmetricEvolution}`` and the phase map."""
+    out = Path(DEFAULT_OUT if out is None else out)
+    alphas = (10.0,) if quick else tuple(ALPHAS if alphas is None else alphas)
+    runs = {}
+    for a in alphas:
+        path = out.with_name(f"{out.stem}_alpha{a:g}.h5")
+        r = run_alpha(a, path, quick=quick, wall_time=wall_time)
+        runs[a] = r
+        st = r.stats or {}
+        print(f"alpha = {a:g}: {r.status} at t = {r.t[-1]:.5g}, thread r_min = {r.final_r_min:.5f}, "
+              f"bead r_max = {r.final_r_max:.5f}; grid {tuple(st.get('final_grid', ()))}, {st.get('unknowns')} "
+              f"unknowns, {st.get('accepted')} steps, {len(r.remaps)} refinements, error estimate "
+              f"{r.error_estimate:.1e} (tolerance {r.tolerance:.0e}), volume drift "
+              f"{np.abs(r.volume - 2 * r.params['length']).max():.1e}; {path}")
+    # ----------------------------------------------------------------------- Plot
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from capelastic.studies.phase_map import phase_map
+
+    fig = plt.figure(figsize=(12, 1.5 * len(alphas) + 3.5))
+    gs = fig.add_gridspec(len(alphas) + 2, 1)
+    for i, a in enumerate(alphas):
+        ax = fig.add_subplot(gs[i, 0])
+        r = runs[a]
+        z = np.concatenate([-r.z_out[::-1], r.z_out[1:]])  # the domain -L..L, mirrored about z = 0
+        h = np.concatenate([r.h[::-1], r.h[1:]])
+        ax.fill_between(z, -h, h, color="tab:green", alpha=0.35, lw=0)
+        ax.plot(z, h, "k-", z, -h, "k-", lw=0.7)
+        ax.set_aspect("equal")
+        ax.set_xlim(z[0], z[-1])
+        ax.set_ylabel(f"alpha = {a:g}", fontsize=8)
+        ax.set_yticks([])
+    fig.axes[-1].set_xlabel("z / h0")
+    pm = phase_map(material, Oh=OH, alpha_range=(None, 1000.0), n_alpha=8 if quick else 24, dynamics_alpha=(),
+                   n_jobs=1)
+    ax = fig.add_subplot(gs[len(alphas):, 0])
+    pm.plot(ax=ax)
+    fa = list(runs)
+    ax.plot(fa + fa, [runs[a].final_r_min for a in fa] + [runs[a].final_r_max for a in fa], "s", color="tab:green",
+            mec="k", ms=7, label=f"full dynamics, L = {runs[fa[0]].params['length']:g}")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    amp = (QUICK if quick else RUN)["amplitude"]
+    fig.suptitle(f"full axisymmetric dynamics on the paper's domain (Oh = {OH:g}, random {100 * amp:g} % start)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+    print(f"wrote {out}")
+    return {"runs": runs, "phase_map": pm}
+
+
+if __name__ == "__main__":
+    _opt = dict(zip(sys.argv[1:], sys.argv[2:]))
+    _vals = {i + 1 for i, a in enumerate(sys.argv[1:], 1) if a in ("--alpha", "--wall-time")}
+    _args = [a for i, a in enumerate(sys.argv[1:], 1) if not a.startswith("--") and i not in _vals]
+    main(_args[0] if _args else None, quick="--quick" in sys.argv,
+         alphas=[float(_opt["--alpha"])] if "--alpha" in _opt else None,
+         wall_time=float(_opt["--wall-time"]) if "--wall-time" in _opt else None)
