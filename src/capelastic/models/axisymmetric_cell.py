@@ -555,7 +555,7 @@ class AxisymmetricCell:
         :math:`\sum_m L_u[m, k] L_v[m, l] C[m, i, j]` element by element (the element matrices of
         :meth:`~capelastic.numerics.spectral_elements.ElementGrid.local`), scattered to the
         unknowns.  The sparsity pattern (sorted unique entries) is computed once per cell and set of
-        terms; each call only sums the values into it (``np.bincount``)."""
+        terms; each call only sums the values into it (``np.bincount``).  Returned in CSC form."""
         import scipy.sparse as sps
 
         g = self.grid
@@ -579,7 +579,7 @@ class AxisymmetricCell:
         if scale_p_rows:
             vals = vals * pscale
         data = np.bincount(inv, weights=vals, minlength=len(indices))
-        return sps.csr_array((data, indices, indptr), shape=(nrow, ncol))
+        return sps.csc_array((data, indices, indptr), shape=(nrow, ncol))
 
     def _local_op(self, name):
         g = self.grid
@@ -610,11 +610,12 @@ class AxisymmetricCell:
             fac.append(f.ravel())
         rows, cols, fac = np.concatenate(rows), np.concatenate(cols), np.concatenate(fac)
         sel = np.nonzero(rows >= 0)[0]
-        lin = rows[sel].astype(np.int64) * ncol + cols[sel]
+        # column-major (CSC: what SuperLU factors, no conversion per assembly)
+        lin = cols[sel].astype(np.int64) * nrow + rows[sel]
         uniq, inv = np.unique(lin, return_inverse=True)
-        urow = uniq // ncol
-        indices = (uniq % ncol).astype(np.int32)
-        indptr = np.searchsorted(urow, np.arange(nrow + 1)).astype(np.int32)
+        ucol = uniq // nrow
+        indices = (uniq % nrow).astype(np.int32)
+        indptr = np.searchsorted(ucol, np.arange(ncol + 1)).astype(np.int32)
         return sel, inv, indptr, indices, fac[sel]
 
     # ------------------------------------------------------------------ metrics

@@ -179,7 +179,7 @@ class AxisymmetricDynamics:
         w = self._mass_weights(self.Vb @ self._fields(u)["b"])
         return self._sparse_blocks(*w, invert=True) if sparse else self._blocks(*w, invert=True)
 
-    def _sparse_blocks(self, db, dw, invert: bool = False, size: int | None = None):
+    def _sparse_blocks(self, db, dw, invert: bool = False, size: int | None = None, fmt: str = "csr"):
         """:meth:`_blocks` as a CSR matrix (the radial blocks stacked and inverted at once), of
         ``size`` rows and columns (default nu: the displacement unknowns)."""
         import scipy.sparse as sps
@@ -193,8 +193,8 @@ class AxisymmetricDynamics:
             rows.append(np.broadcast_to(idx[:, :, None], B.shape).ravel())
             cols.append(np.broadcast_to(idx[:, None, :], B.shape).ravel())
             vals.append(B.ravel())
-        return sps.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                              shape=(size or self.nu,) * 2)
+        return sps.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                              shape=(size or self.nu,) * 2).asformat(fmt)
 
     def inertia_jacobians(self, u, v, a):
         """(d/du, d/dv, d/da) of :meth:`inertia` (dense, block-diagonal in s)."""
@@ -344,7 +344,7 @@ class AxisymmetricDynamics:
         db = al * cw * t * (-abe / (2 * be**2) + vbe**2 / (2 * be**3)) + c * ivb + c * c * mb
         nu = self.nu
         if cl.sparse:
-            A = (A + self._sparse_blocks(db, c * c * mw, size=A.shape[0])).tocsc()
+            A = (A + self._sparse_blocks(db, c * c * mw, size=A.shape[0], fmt="csc")).tocsc()
         else:
             A[:nu, :nu] += self._blocks(db, c * c * mw)
 

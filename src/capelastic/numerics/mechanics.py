@@ -33,7 +33,7 @@ class _SparseLU:
 
     def __init__(self, A):
         with np.errstate(divide="raise", over="raise", invalid="raise"):
-            self.lu = spla.splu(sps.csc_matrix(A))
+            self.lu = spla.splu(A if A.format == "csc" else A.tocsc())
         d = self.lu.U.diagonal()
         if not np.all(np.isfinite(d)) or np.min(np.abs(d)) == 0.0:
             raise np.linalg.LinAlgError("singular sparse matrix")
