@@ -57,8 +57,11 @@ R_OUT = np.linspace(0.0, 1.0, 5)
 N_ZM_OUT = 65
 #: The constraint rows (|J - 1| per pressure mode) are restored to this after each step.
 CONSTRAINT_TOL = 1e-13
-#: ... or to where Newton steps on the constraint stop reducing it, if that is below this.
-ROUNDING_FLOOR = 1e-11
+#: ... or to where Newton steps on the constraint stop reducing it, if that is below this (the
+#: rounding floor of the rows rises with N and the stretch: measured 1.2e-13 on 48 elements,
+#: 1.1e-11 on 212 elements at L = 100, alpha = 50 with an axial stretch of 20; far below any
+#: truncation error a space_tol admits).
+ROUNDING_FLOOR = 1e-9
 #: A rebuilt map at a raised N must bring the axial tail to this fraction of space_tol (at the
 #: current N, below space_tol suffices: N is raised only when the map alone cannot do it).
 REMAP_MARGIN = 0.5
@@ -167,8 +170,7 @@ class Run:
             g = c.residual(x)[d.nu:]
             res = float(np.max(np.abs(g)))
             # converged, or stalled at the rounding floor of the rows (Newton converges
-            # quadratically: a residual that no longer halves is rounding; measured 1.2e-13 on
-            # 48 spectral elements with a stretch of 2)
+            # quadratically: a residual that no longer halves is rounding; see ROUNDING_FLOOR)
             if res <= tol or (res <= ROUNDING_FLOOR and res > 0.5 * prev):
                 break
             prev = res
