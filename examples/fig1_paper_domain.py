@@ -11,9 +11,13 @@ Plotted like the paper: the profiles mirrored about the axis (z from -L to L), s
 and the phase map of the slender model (Fig. 3) with the final thread radii and bead radii of these
 runs as green squares ("full dynamics").
 
-"Stationary" is ``steady_tol`` on the largest generalised velocity and acceleration (1e-6 here):
-on L = 100 the last stage is the slow drift of beads and threads, which ``steady_tol=1e-7`` would
-follow for thousands of time units more without a visible change of the pattern.
+"Stationary": the runs stop at t = 500 (or earlier if the largest generalised velocity and
+acceleration fall below 1e-6).  On L = 100 the pattern forms by t ~ 100-150 (alpha = 50: the
+kinetic energy peaks at t ~ 85); after that the beads drift slowly along the thread (measured at
+alpha = 50: 0.02-0.04 h0/tau, a bead moved 10 h0 between t = 200 and 850 while the thread radius
+changed by 2e-4 and the largest bead by 1 %).  A bead that moves is a front between the thread and
+the bead states travelling through the material; the paper's "steady patterns" do not resolve
+that drift, and following it to rest would take thousands of time units more.
 
 Each run writes ``fig1_paper_domain_alpha<a>.h5`` next to the PNG (parameters, versions, units,
 snapshots every 25 time units, checkpoints): a run stopped by ``--wall-time`` (or killed) resumes
@@ -39,7 +43,7 @@ import capelastic as ce
 OH = 1.0
 L_PAPER, L_QUICK = 100.0, 20.0
 ALPHAS = (10.0, 50.0, 100.0, 500.0)
-RUN = dict(n=8, N=400, amplitude=0.01, mode=None, seed=1, space_tol=1e-5, rtol=1e-3, steady_tol=1e-6,
+RUN = dict(n=8, N=400, amplitude=0.01, mode=None, seed=1, space_tol=1e-5, rtol=1e-3, t_end=500.0, steady_tol=1e-6,
            N_max=16384, snapshot_dt=25.0, checkpoint_every=20)
 QUICK = dict(n=8, N=32, amplitude=0.05, mode=None, seed=1, space_tol=1e-5, rtol=1e-3, t_end=100.0, steady_tol=0.0,
              snapshot_dt=10.0)

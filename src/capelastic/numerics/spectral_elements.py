@@ -154,12 +154,33 @@ class ElementGrid:
     def __repr__(self):
         return f"ElementGrid(N={self.N}, p={self.p}, K={self.K}, right={self.right!r})"
 
-    def split(self, flags) -> np.ndarray:
+    def split(self, flags, merge=None) -> np.ndarray:
         """Element ends of the grid with every flagged element halved (in s): the nested, locally
-        refined grid (a field of this grid is exactly a field of the refined one)."""
+        refined grid (a field of this grid is exactly a field of the refined one).  ``merge``:
+        indices i of elements merged with element i + 1 (the end between them removed)."""
         flags = np.asarray(flags, dtype=bool)
         mids = 0.5 * (self.edges[:-1] + self.edges[1:])[flags]
-        return np.sort(np.concatenate([self.edges, mids]))
+        keep = np.ones(self.K + 1, dtype=bool)
+        if merge is not None and len(merge):
+            merge = np.asarray(merge, dtype=np.int64)
+            if np.any(flags[merge]) or np.any(flags[merge + 1]):
+                raise ValueError("an element cannot be halved and merged at once")
+            keep[merge + 1] = False
+        return np.sort(np.concatenate([self.edges[keep], mids]))
+
+    def mergeable(self, small) -> np.ndarray:
+        """Indices i of disjoint pairs (i, i + 1) of equal-sized elements that are both ``small``
+        (a boolean per element), chosen from the left: the pairs a coarsening may merge."""
+        small = np.asarray(small, dtype=bool)
+        out = []
+        i = 0
+        while i < self.K - 1:
+            if small[i] and small[i + 1] and abs(self.h[i] - self.h[i + 1]) <= 1e-12 * self.h[i]:
+                out.append(i)
+                i += 2
+            else:
+                i += 1
+        return np.array(out, dtype=np.int64)
 
     def interior_points(self, inset: float = 1e-12) -> np.ndarray:
         """The quadrature points moved into their own element by ``inset`` of its size: where a

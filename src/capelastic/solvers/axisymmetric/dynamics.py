@@ -68,6 +68,9 @@ REMAP_MARGIN = 0.5
 #: Spectral elements are refined locally: every element whose own tail exceeds this fraction of
 #: space_tol is halved (its tail then falls by ~2^-(p-1); the others need not wait for the next check).
 REFINE_FRACTION = 0.1
+#: ... and in the same event neighbouring equal elements whose tails are both below this fraction
+#: of space_tol are merged.
+COARSEN_FRACTION = 3e-4
 _DIAG_SPEC = {
     "t": ("sqrt(rho h0^3/gamma)", "time after each accepted step"),
     "dt": ("sqrt(rho h0^3/gamma)", "step size"),
@@ -408,28 +411,42 @@ def _refine_elements(run: Run, y, space_tol, N_max, t, step, remaps: list):
     """h-refinement of a spectral-element run (instead of map rebuilds): while the axial tail
     exceeds space_tol, halve every element whose own tail exceeds REFINE_FRACTION space_tol and
     transfer the state (exact on the nested grid, then projected onto the refined constraint
-    rows), until the tail is within REMAP_MARGIN space_tol.  The map is kept.  Elements are never
-    merged (N_max bounds the growth)."""
+    rows), until the tail is within REMAP_MARGIN space_tol.  The map is kept.
+
+    In the same event (never on its own: each transfer restarts the BDF2 history) pairs of
+    neighbouring equal elements whose tails are both below COARSEN_FRACTION space_tol are merged:
+    a bead that migrates along the thread leaves refined elements behind it (measured at L = 100,
+    alpha = 50 without merging: N grew from 1 344 to 1 912 between t = 200 and 830 while the bead
+    moved 10 h0).  A merged element's tail (its degrees p - 1 and p) grows by up to 2^p = 256, to
+    at most ~0.08 space_tol."""
     tails = run.tails(y)
     if tails["axial"] <= space_tol:
         return run, None
     rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "tails_before": tails, "split": 0}
     cur, ycur = run, y
     p = cur.cell.grid.p
+    first = True
+    rec["merged"] = 0
     while True:
-        flags = element_tails(cur.cell, cur.dyn.x_of(ycur)) > REFINE_FRACTION * space_tol
-        N = (cur.cell.grid.K + int(flags.sum())) * p
+        et = element_tails(cur.cell, cur.dyn.x_of(ycur))
+        flags = et > REFINE_FRACTION * space_tol
+        merge = cur.cell.grid.mergeable(et < COARSEN_FRACTION * space_tol) if first else None
+        first = False
+        n_merge = 0 if merge is None else len(merge)
+        N = (cur.cell.grid.K + int(flags.sum()) - n_merge) * p
         if N > N_max:
             raise ConvergenceError(
                 f"the elements cannot follow the thread at t={t:.6g}: halving the {int(flags.sum())} elements above "
                 f"{REFINE_FRACTION:g} space_tol needs N = {N} > N_max = {N_max} (axial tail {tails['axial']:.3g}, "
                 f"space_tol={space_tol:.3g}): raise N_max or space_tol", {"t": float(t), "tails": tails, "N": cur.N})
-        new = Run(cur.model, cur.Oh, cur.cell.map, cur.n, N, cur.ends, "elements", edges=cur.cell.grid.split(flags))
+        new = Run(cur.model, cur.Oh, cur.cell.map, cur.n, N, cur.ends, "elements",
+                  edges=cur.cell.grid.split(flags, merge))
         ynew = _transferred(cur, new, ycur)
         if ynew is None:
             raise ConvergenceError(f"the state at t={t:.6g} cannot be transferred to the refined elements "
                                    f"(N = {N}): its projection onto J = 1 fails", {"t": float(t), "N": N})
         rec["split"] += int(flags.sum())
+        rec["merged"] += n_merge
         cur, ycur = new, ynew
         tails = cur.tails(ycur)
         if tails["axial"] <= REMAP_MARGIN * space_tol:

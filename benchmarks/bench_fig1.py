@@ -1,0 +1,89 @@
+"""Benchmark: the paper's Fig. 1 run with the full dynamics (issue 10's goal: <= 10 min on 2 cores).
+
+Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_fig1.py [--alpha 50] [--wall-time 600]
+
+Case: neo-Hookean, alpha = 50, Oh = 1, the paper's domain -L..L with L = 100 (symmetry at z = 0, no
+slip and h = h0 at z = +-L), a random 1 % start (seed 1), on spectral elements (``basis="elements"``,
+degree 8, n = 8 radial nodes, space_tol 1e-5, rtol 1e-3), until steady (generalised velocity and
+acceleration < ``--steady-tol``, default 1e-6), ``--t-end`` (default 500: the pattern has formed by
+t ~ 150; then the beads drift slowly, see examples/fig1_paper_domain.py) or ``--wall-time`` seconds.
+
+Reported: status and final time, unknowns, steps (accepted, rejected), Newton iterations and
+factorisations, the time per step, and where the time goes (cProfile of the whole run, grouped:
+Newton-matrix assembly, sparse LU, residuals, refinements and projections, output).  The
+baseline a user would otherwise write is the same scheme on the global (dense) Lobatto basis: its
+cost per Newton matrix at the final number of unknowns is extrapolated (n^3 for LAPACK's LU, n^2
+for the dense assembly) from the measured rows of ``bench_axisymmetric_dynamics.py`` -- running it
+is out of reach (tens of GB, hours per factorisation).  Benchmarks are not tests: nothing is
+asserted.
+"""
+
+import cProfile
+import pstats
+import sys
+import time
+
+import numpy as np
+
+import capelastic as ce
+
+#: dense Lobatto rows measured in bench_axisymmetric_dynamics.py (unknowns, assembly s, LU s)
+DENSE_REF = (5617, 1.937, 3.052)
+
+
+def _groups(stats):
+    """Seconds of the run by kind (cumulative times of the functions that bound each kind)."""
+    want = {"Newton-matrix assembly": ("axisymmetric_dynamics.py", "newton_matrix"),
+            "sparse LU (SuperLU)": ("mechanics.py", "__init__"),
+            "LU solves": ("mechanics.py", "solve"),
+            "residual evaluations (rhs)": ("axisymmetric_dynamics.py", "rhs"),
+            "refinements (transfer, projection)": ("dynamics.py", "_adapt"),
+            "diagnostics per step": ("axisymmetric_dynamics.py", "diagnostics"),
+            "snapshots and checkpoints": ("runs.py", "flush")}
+    out = {}
+    for (fname, _, func), row in stats.stats.items():
+        for label, (f, fn) in want.items():
+            if fname.endswith(f) and func == fn:
+                out[label] = out.get(label, 0.0) + row[3]
+    return out
+
+
+def main(alpha=50.0, wall_time=600.0, steady_tol=1e-6, t_end=500.0):
+    m = ce.AxisymmetricModel(ce.NeoHookean(), alpha)
+    m.evolve(Oh=1.0, length=12.0, boundary="paper", basis="elements", n=8, N=32, mode=2, t_end=0.5)  # warm kernels
+    prof = cProfile.Profile()
+    t0 = time.perf_counter()
+    prof.enable()
+    r = m.evolve(Oh=1.0, length=100.0, boundary="paper", basis="elements", n=8, N=400, amplitude=0.01, mode=None,
+                 seed=1, space_tol=1e-5, rtol=1e-3, t_end=t_end, steady_tol=steady_tol, N_max=16384,
+                 wall_time=wall_time, progress=False)
+    prof.disable()
+    wall = time.perf_counter() - t0
+    st = r.stats
+    steps = st["accepted"] + st["rejected"]
+    print(f"alpha = {alpha:g}, L = 100, Oh = 1, random 1 % start, elements (n, N) from (8, 400)")
+    print(f"status {r.status} at t = {r.t[-1]:.6g} after {wall:.1f} s (goal: the stationary pattern in <= 600 s)")
+    print(f"final grid {tuple(st['final_grid'])}: {st['unknowns']} unknowns; {st['accepted']} steps accepted, "
+          f"{st['rejected']} rejected; {st['newton']} Newton iterations, {st['factorisations']} factorisations; "
+          f"{wall / max(steps, 1):.2f} s per step; {len(r.remaps)} refinements "
+          f"({sum(x.get('split', 0) for x in r.remaps)} elements halved)")
+    print(f"thread r_min = {r.final_r_min:.6f}, bead r_max = {r.final_r_max:.6f}, max speed {r.vmax[-1]:.2e}, "
+          f"error estimate {r.error_estimate:.1e} (space_tol 1e-5), volume drift "
+          f"{np.abs(r.volume - 200.0).max():.1e}")
+    groups = _groups(pstats.Stats(prof))
+    for label, sec in sorted(groups.items(), key=lambda kv: -kv[1]):
+        print(f"  {label:38s} {sec:8.1f} s  ({100 * sec / wall:4.1f} %)")
+    n = st["unknowns"]
+    f = n / DENSE_REF[0]
+    print(f"dense baseline (global Lobatto basis) at {n} unknowns, extrapolated from {DENSE_REF[0]}: "
+          f"assembly ~{DENSE_REF[1] * f**2:.0f} s, LU ~{DENSE_REF[2] * f**3:.0f} s per Newton matrix, "
+          f"{8 * n * n / 2**30:.0f} GiB per matrix; measured here: "
+          f"{groups.get('Newton-matrix assembly', 0) / max(st['factorisations'], 1):.2f} s and "
+          f"{groups.get('sparse LU (SuperLU)', 0) / max(st['factorisations'], 1):.2f} s")
+    return r
+
+
+if __name__ == "__main__":
+    opt = dict(zip(sys.argv[1:], sys.argv[2:]))
+    main(alpha=float(opt.get("--alpha", 50.0)), wall_time=float(opt.get("--wall-time", 600.0)),
+         steady_tol=float(opt.get("--steady-tol", 1e-6)), t_end=float(opt.get("--t-end", 500.0)))
