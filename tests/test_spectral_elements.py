@@ -229,3 +229,41 @@ def test_elements_refine_locally_and_resume_through_a_refinement(nh10, tmp_path)
 def test_elements_bad_input(nh10, kw, match):
     with pytest.raises(ValueError, match=match):
         nh10.evolve(**{**_PAPER_KW, "basis": "elements", **kw})
+
+
+def test_mergeable_pairs_and_split_with_merges():
+    g = ElementGrid(64, "mirror")  # 8 equal elements
+    small = np.array([1, 1, 1, 0, 1, 1, 1, 1], dtype=bool)
+    assert list(g.mergeable(small)) == [0, 4, 6]  # disjoint, from the left; 2 has no small partner
+    flags = np.zeros(8, dtype=bool)
+    flags[3] = True
+    e = g.split(flags, merge=[0, 4])
+    assert len(e) == 9 + 1 - 2 and np.isclose(e[1], 2 * g.h[0]) and np.any(np.isclose(e, g.edges[3] + g.h[3] / 2))
+    with pytest.raises(ValueError, match="halved and merged"):
+        g.split(flags, merge=[2])
+    graded = ElementGrid(96, "clamp")
+    assert all(i < 8 for i in graded.mergeable(np.ones(graded.K, dtype=bool)))  # layers differ in size
+
+
+def test_a_refinement_merges_the_over_resolved_elements(nh10):
+    """An event that halves the element with the largest tail also merges the neighbours whose
+    tails are far below space_tol; the state keeps its volume and shape, the tail ends within
+    0.5 space_tol."""
+    from capelastic.models.axisymmetric_fields import element_tails
+    from capelastic.solvers.axisymmetric.dynamics import Run, _refine_elements
+
+    run = Run(nh10, 1.0, AxialMap.uniform(40.0), 6, 256, "mirror", "elements")
+    # a bump at z = 0 (a Gaussian sum of cosines): large tails there, tiny ones far from it
+    m = np.arange(1, 41)
+    y = run.project(run.dyn.perturbed_state(0.2, np.exp(-(m / 8.0) ** 2) / np.exp(-(m / 8.0) ** 2).sum()))
+    et = element_tails(run.cell, run.dyn.x_of(y))
+    assert et.max() > 1e4 * et.min()
+    tol = 0.5 * et.max()
+    remaps = []
+    new, ynew = _refine_elements(run, y, tol, 4096, 0.0, 0, remaps)
+    rec = remaps[0]
+    assert rec["split"] >= 1 and rec["merged"] >= 1 and rec["to"][1] < rec["from"][1]
+    assert rec["tails_after"]["axial"] <= 0.5 * tol
+    assert new.dyn.diagnostics(ynew)[0] == pytest.approx(40.0, rel=1e-12)
+    s = np.linspace(0.0, np.pi, 501)
+    assert np.abs(new.dyn.surface_radius(ynew, s) - run.dyn.surface_radius(y, s)).max() < 1e-10  # measured 5e-12
