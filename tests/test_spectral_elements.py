@@ -209,9 +209,9 @@ def test_elements_refine_locally_and_resume_through_a_refinement(nh10, tmp_path)
     assert r.remaps and r.status == "t_end"
     rec = r.remaps[0]
     assert rec["map_kept"] and 0 < rec["split"] < rec["from"][1] // 8  # local: not every element
-    assert rec["to"][1] == rec["from"][1] + 8 * rec["split"]
-    assert rec["tails_after"]["axial"] <= 0.5e-6 < rec["tails_before"]["axial"]
-    assert r.error_estimate <= 1e-6
+    # the same transient on the global Lobatto basis (an independent discretisation), to rtol
+    ref = nh10.evolve(**dict(kw, basis="lobatto", N=48, space_tol=1e3))
+    assert np.abs(r.h - ref.h).max() < 1e-5
     assert np.abs(r.snapshot_h[:, -1] - 1.0).max() < 1e-14
     assert np.abs(r.volume - 20.0).max() < 1e-10 * 20.0
     E = r.energy
@@ -229,6 +229,37 @@ def test_elements_refine_locally_and_resume_through_a_refinement(nh10, tmp_path)
 def test_elements_bad_input(nh10, kw, match):
     with pytest.raises(ValueError, match=match):
         nh10.evolve(**{**_PAPER_KW, "basis": "elements", **kw})
+
+
+def test_pressure_rows_have_the_scale_of_their_element():
+    """Each element mode's row weight is its mass, int_e P_m^2 ds / pi, from the grid's quadrature
+    (independent of the formula in pressure_row_scale)."""
+    g = ElementGrid(96, "clamp")
+    Np = g.pressure_count(2)
+    Cp = g.pressure_values(Np).toarray()
+    mass = (g.weights[:, None] * Cp**2).sum(axis=0) / np.pi
+    assert np.allclose(g.pressure_row_scale(Np), mass, rtol=1e-13)
+
+
+def test_pressure_transfer_reads_each_element_on_small_elements(nh10):
+    """A discontinuous pressure sampled element by element: on elements far below the float
+    spacing of a shifted coordinate (the clamp layers halved three times, h = 3e-5), the transfer
+    of a state to its own grid returns it (a point on an element end read from the neighbour gave
+    an error of 1e-2 in p)."""
+    from capelastic.models.axisymmetric_fields import transfer
+
+    e = ElementGrid(1696, "clamp").edges
+    for _ in range(3):
+        flags = np.zeros(len(e) - 1, dtype=bool)
+        flags[-3:] = True
+        e = ElementGrid(8 * (len(e) - 1), "clamp", edges=e).split(flags)
+    c = AxisymmetricCell(nh10, AxialMap.uniform(200.0), 6, 8 * (len(e) - 1), ends="clamp", basis="elements", edges=e)
+    assert c.grid.h.min() < 5e-5
+    x = _perturbed(c, np.random.default_rng(3), 1e-3)
+    x2 = transfer(c, x, c)
+    sl = c.field_slices()
+    assert np.abs(x2[sl["p"]] - x[sl["p"]]).max() < 1e-10  # measured 7e-12
+    assert np.abs(x2[sl["b"]] - x[sl["b"]]).max() < 1e-12
 
 
 def test_mergeable_pairs_and_split_with_merges():

@@ -460,8 +460,9 @@ class AxisymmetricCell:
         return {u: self._rad(f, where, kind) @ fields[f] @ self.S[sop].T for u, (f, kind, sop) in self.prim_ops.items()}
 
     def primitive_matrix(self, H: dict, where: str = "e") -> np.ndarray:
-        r"""Dense matrix (all unknowns) of :math:`\sum_{\text{points}} H_{uv}\,\delta u\,\delta v` for a
-        dict ``{(u, v): values at where}`` (not necessarily symmetric: row u, column v)."""
+        r"""Matrix (all unknowns; dense, or sparse on spectral elements) of
+        :math:`\sum_{\text{points}} H_{uv}\,\delta u\,\delta v` for a dict ``{(u, v): values at where}``
+        (not necessarily symmetric: row u, column v)."""
         loc = {k: {} for k in ("e", "p", "s")}
         loc[where] = {"H": H}
         return self._assemble(loc, scale_p_rows=False)
@@ -472,7 +473,8 @@ class AxisymmetricCell:
         return self.pack(g["b"], g["w"], g["p"])
 
     def residual_and_jacobian(self, x):
-        """Residual and its exact Jacobian (dense: the Fourier derivative couples all nodes)."""
+        """Residual and its exact Jacobian (dense on the global bases, whose s-derivative couples all
+        nodes; a scipy sparse matrix on spectral elements)."""
         loc = self._local(x, 2)
         g = self._grad_fields(loc)
         return self.pack(g["b"], g["w"], g["p"]), self._assemble(loc)

@@ -64,9 +64,13 @@ class FieldEvaluator:
                     "bt": g.even_series(rows["bt"].T, end=0.0).T, "p": g.nodal_series(rows["p"].T).T}
         self.sin = {k: g.odd_series(rows[k].T).T for k in ("w", "wt")}
 
-    def ev_cos(self, key, s, d: int = 0):
-        """Even field ``key`` (b, bt, p: cosine or Legendre series) at s of shape (nt, ns)."""
-        return self.grid.eval_even(self.cos[key][:, None, :], s, d)
+    def ev_cos(self, key, s, d: int = 0, toward=None):
+        """Even field ``key`` (b, bt, p: cosine or Legendre series) at s of shape (nt, ns);
+        ``toward``: the element an element end belongs to (spectral elements, see
+        :meth:`~capelastic.numerics.spectral_elements.ElementGrid.locate`)."""
+        if toward is None:
+            return self.grid.eval_even(self.cos[key][:, None, :], s, d)
+        return self.grid.eval_even(self.cos[key][:, None, :], s, d, toward=toward)
 
     def ev_sin(self, key, s, d: int = 0):
         """Odd field ``key`` (w, wt: sine or Legendre series, zero at the ends) at s (nt, ns)."""
@@ -259,9 +263,12 @@ def transfer(cell_from: "AxisymmetricCell", x_from, cell_to: "AxisymmetricCell",
             out[key] = fe.ev_sin("w", s[:, gt.odd_nodes])
         elif key == "b":
             out[key] = fe.ev_cos(key, s[:, gt.even_nodes])
+        elif hasattr(gt, "element_centres") and hasattr(cell_from.grid, "element_centres"):
+            # a discontinuous pressure: a point on an element end is read from the source element
+            # on the side of its own target element
+            toward = np.tile(cell_from.s_of_Z(cell_to.Z_of_s(gt.element_centres())), (len(nodes), 1))
+            out[key] = fe.ev_cos(key, s, toward=toward)
         else:
-            if hasattr(gt, "interior_points"):  # a discontinuous pressure: each element's own points
-                s = np.tile(cell_from.s_of_Z(cell_to.Z_of_s(gt.interior_points())), (len(nodes), 1))
             out[key] = fe.ev_cos(key, s)
     return cell_to.pack(out["b"], out["w"], cell_to.pressure_modes(out["p"]))
 

@@ -32,8 +32,11 @@ class _SparseLU:
     """SuperLU factors of a sparse matrix, with the check that no pivot vanished."""
 
     def __init__(self, A):
-        with np.errstate(divide="raise", over="raise", invalid="raise"):
-            self.lu = spla.splu(A if A.format == "csc" else A.tocsc())
+        try:
+            with np.errstate(divide="raise", over="raise", invalid="raise"):
+                self.lu = spla.splu(A if A.format == "csc" else A.tocsc())
+        except RuntimeError as exc:  # SuperLU: "Factor is exactly singular" (also for NaN entries)
+            raise np.linalg.LinAlgError(str(exc)) from None
         d = self.lu.U.diagonal()
         if not np.all(np.isfinite(d)) or np.min(np.abs(d)) == 0.0:
             raise np.linalg.LinAlgError("singular sparse matrix")

@@ -3,8 +3,8 @@ r"""Spectral elements on :math:`s \in [0, \pi]`: a *local* polynomial axial basi
 The global bases of the full axisymmetric cell (:class:`~capelastic.numerics.fourier.MirrorGrid`,
 :class:`~capelastic.numerics.lobatto.LobattoGrid`) couple every axial node with every other: their
 Newton matrices are dense, :math:`(3nN)^2` entries, which rules out the paper's Fig. 1 domain
-(L = 100, thousands of axial points).  This grid splits [0, pi] into K equal elements, each carrying
-polynomials of degree p (default 8) on its p + 1 Gauss-Lobatto points, continuous across the
+(L = 100, thousands of axial points).  This grid splits [0, pi] into K elements (equal, graded at a
+clamp, or refined locally), each carrying polynomials of degree p (default 8) on its p + 1 Gauss-Lobatto points, continuous across the
 element ends (the standard spectral-element method; Patera 1984, Deville, Fischer & Mund 2002):
 
 * the quadrature points are the element-local Lobatto points, ``K (p + 1)`` of them (the points
@@ -46,7 +46,9 @@ CLAMP_RATIO = 0.25
 
 
 class ElementGrid:
-    r"""K equal spectral elements of degree p on :math:`s \in [0, \pi]` (see the module docstring).
+    r"""K spectral elements of degree p on :math:`s \in [0, \pi]` (see the module docstring): equal,
+    but graded geometrically at a clamped end, or the element ends ``edges`` of a locally refined
+    grid.
 
     Parameters
     ----------
@@ -101,7 +103,7 @@ class ElementGrid:
             # K - m equal slots; at a clamp the last one is split geometrically into m + 1 elements
             # (sizes a(1 - r), a r (1 - r), ..., a r^m): the corner of the clamped section and the free
             # surface is singular, and on equal elements its error spreads over the whole cell
-            # (measured, see the module docstring)
+            # (measured: 400x larger at N = 64, tests/test_spectral_elements.py)
             a = np.pi / (K - m)
             edges = a * np.arange(K - m + 1)
             if m:
@@ -182,13 +184,10 @@ class ElementGrid:
                 i += 1
         return np.array(out, dtype=np.int64)
 
-    def interior_points(self, inset: float = 1e-12) -> np.ndarray:
-        """The quadrature points moved into their own element by ``inset`` of its size: where a
-        discontinuous field (the pressure) is sampled element by element, an element end would
-        otherwise read the neighbour's value."""
-        e = np.repeat(np.arange(self.K), self.p + 1)
-        lo, hi = self.edges[e] + inset * self.h[e], self.edges[e + 1] - inset * self.h[e]
-        return np.clip(self.s, lo, hi)
+    def element_centres(self) -> np.ndarray:
+        """The centre of each quadrature point's own element (the side an element end belongs to
+        when a discontinuous field, the pressure, is sampled element by element)."""
+        return np.repeat(0.5 * (self.edges[:-1] + self.edges[1:]), self.p + 1)
 
     # ------------------------------------------------------------------ element structure
     def _global(self, Lmat, field):
@@ -226,7 +225,9 @@ class ElementGrid:
     def pressure_row_scale(self, Np: int) -> np.ndarray:
         r"""Weight of each pressure mode's constraint row relative to the global grids' convention
         (the weight of a mode that spans the interval): :math:`\int_e P_m^2\,\mathrm ds/\pi = h_e/(\pi(2m+1))`,
-        so that a row reads the mode's Legendre coefficient of J - 1."""
+        so that a row reads pi times the mode's Legendre coefficient of J - 1 on its element (of
+        :math:`\mathcal Z'(J - 1)/\overline{\mathcal Z'}` on a non-uniform map): every row on the
+        same scale, whatever the element's size."""
         m = np.arange(Np // self.K)
         return (self.h[:, None] / (np.pi * (2 * m[None, :] + 1))).ravel()
 
@@ -300,23 +301,33 @@ class ElementGrid:
         100-1000x the error of the element's interpolant -- measured on the paper's domain)."""
         return (np.arange(ncoef) % (self.p + 1)) >= self.p - 1
 
-    def locate(self, s):
-        """(element index, local coordinate x in [-1, 1]) of the points s."""
+    def locate(self, s, toward=None):
+        """(element index, local coordinate x in [-1, 1]) of the points s.  A point on an element
+        end belongs to the element on its right -- or, with ``toward`` (points of the same shape),
+        to the element on the side of its ``toward`` point; "on" an end then means within 64 ulp
+        of pi (a point mapped through the discrete map and back lands an ulp or two off; a shifted
+        coordinate is no remedy: on a small element the shift can be below the float spacing)."""
         s = np.asarray(s, dtype=float)
-        e = np.clip(np.searchsorted(self.edges, s, side="right") - 1, 0, self.K - 1)
+        e = np.searchsorted(self.edges, s, side="right") - 1
+        if toward is not None:
+            k = np.clip(np.searchsorted(self.edges, s), 1, self.K)   # nearest end: k - 1 or k
+            k = np.where(np.abs(self.edges[k - 1] - s) < np.abs(self.edges[k] - s), k - 1, k)
+            on = np.abs(self.edges[k] - s) <= 64 * np.finfo(float).eps * np.pi
+            e = np.where(on, np.where(np.asarray(toward, dtype=float) < s, k - 1, k), e)
+        e = np.clip(e, 0, self.K - 1)
         return e, 2 * (s - self.edges[e]) / self.h[e] - 1
 
-    def evaluate(self, coefficients, s, derivative: int = 0):
+    def evaluate(self, coefficients, s, derivative: int = 0, toward=None):
         r"""The piecewise series (coefficients along the *last* axis, element-major, broadcast
         against ``s``) or its ``derivative``-th s-derivative at ``s`` (an element end belongs to the
-        element on its right, the last one to the last element)."""
+        element on its right, the last one to the last element; ``toward``: see :meth:`locate`)."""
         c = np.asarray(coefficients, dtype=float)
         c = c.reshape(c.shape[:-1] + (self.K, self.p + 1))
         if derivative:
             c = Lg.legder(c, int(derivative), axis=-1) * ((2 / self.h) ** int(derivative))[:, None]
             if c.shape[-1] == 0:
                 c = np.zeros(c.shape[:-1] + (1,))
-        e, x = self.locate(s)
+        e, x = self.locate(s, toward)
         B = np.broadcast_shapes(c.shape[:-2], e.shape)
         cb = np.broadcast_to(c, B + c.shape[-2:])
         ce = np.take_along_axis(cb, np.broadcast_to(e, B)[..., None, None], axis=-2)[..., 0, :]

@@ -62,6 +62,10 @@ CONSTRAINT_TOL = 1e-13
 #: 1.1e-11 on 212 elements at L = 100, alpha = 50 with an axial stretch of 20; far below any
 #: truncation error a space_tol admits).
 ROUNDING_FLOOR = 1e-9
+#: A residual above this fraction of the previous one has stalled (a contraction slower than
+#: this -- a stale matrix in the step's projection -- goes on to CONSTRAINT_TOL).  Spectral
+#: elements only: the global bases keep the plain rule.
+STALL = 0.9
 #: A rebuilt map at a raised N must bring the axial tail to this fraction of space_tol (at the
 #: current N, below space_tol suffices: N is raised only when the map alone cannot do it).
 REMAP_MARGIN = 0.5
@@ -71,6 +75,9 @@ REFINE_FRACTION = 0.1
 #: ... and in the same event neighbouring equal elements whose tails are both below this fraction
 #: of space_tol are merged.
 COARSEN_FRACTION = 3e-4
+#: Smallest element (in s, of [0, pi]) a refinement may make: below it the derivative operators
+#: (scale 2/h) amplify rounding by more than 1e6 and the corner's slow decay is the likely cause.
+MIN_ELEMENT = 1e-6
 _DIAG_SPEC = {
     "t": ("sqrt(rho h0^3/gamma)", "time after each accepted step"),
     "dt": ("sqrt(rho h0^3/gamma)", "step size"),
@@ -121,12 +128,13 @@ class Run:
             # tolerance: Newton steps on g(u) = 0 alone with the factored matrix
             changed = 0
             prev = np.inf
+            floor = ROUNDING_FLOOR if self.cell.sparse else 0.0  # the global bases: as before
             for _ in range(12):  # contracts at the staleness of the factored matrix
                 g = dyn.constraint(y)
                 if g is None:
                     return changed
                 res = float(np.max(np.abs(g)))
-                if res <= CONSTRAINT_TOL or (res <= ROUNDING_FLOOR and res > 0.5 * prev):
+                if res <= CONSTRAINT_TOL or (res <= floor and res > STALL * prev):
                     break
                 prev = res
                 y[dyn.su] += self.newton.constraint_correction(g)
@@ -168,25 +176,34 @@ class Run:
         y = y.copy()
         g = None
         prev = np.inf
+        floor = ROUNDING_FLOOR if c.sparse else 0.0  # the global bases: as before
         for _ in range(8):
             x = d.x_of(y)
             g = c.residual(x)[d.nu:]
             res = float(np.max(np.abs(g)))
             # converged, or stalled at the rounding floor of the rows (Newton converges
-            # quadratically: a residual that no longer halves is rounding; see ROUNDING_FLOOR)
-            if res <= tol or (res <= ROUNDING_FLOOR and res > 0.5 * prev):
+            # quadratically: a residual that no longer falls is rounding; see ROUNDING_FLOOR)
+            if res <= tol or (res <= floor and res > STALL * prev):
                 break
             prev = res
             G = c.constraint_jacobian(x)
             MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
-            y[d.su] -= MiGt @ _solve(G @ MiGt, g)
+            try:
+                y[d.su] -= MiGt @ _solve(G @ MiGt, g)
+            except np.linalg.LinAlgError as exc:
+                raise ConvergenceError(f"projection onto J = 1: the constraint's Schur complement is singular ({exc})",
+                                       {"residual": res}) from None
         else:
             raise ConvergenceError(f"projection onto J = 1 (initial state or transfer) did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
         x = d.x_of(y)
         G = c.constraint_jacobian(x)
         MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
-        y[d.sv] -= MiGt @ _solve(G @ MiGt, G @ y[d.sv])
+        try:
+            y[d.sv] -= MiGt @ _solve(G @ MiGt, G @ y[d.sv])
+        except np.linalg.LinAlgError as exc:
+            raise ConvergenceError(f"projection of the velocity onto g_u v = 0: singular Schur complement ({exc})",
+                                   {"residual": float(np.max(np.abs(g)))}) from None
         return y
 
     # ------------------------------------------------------------------ output
@@ -310,7 +327,7 @@ def _transferred(run: Run, new: Run, y):
     the overshoot of the interpolant between the old nodes) or its projection onto J = 1 fails."""
     try:
         return run.transfer_to(new, y)
-    except (AdmissibilityError, ConvergenceError, FloatingPointError):
+    except (AdmissibilityError, ConvergenceError, FloatingPointError, np.linalg.LinAlgError):
         return None
 
 
@@ -439,6 +456,13 @@ def _refine_elements(run: Run, y, space_tol, N_max, t, step, remaps: list):
                 f"the elements cannot follow the thread at t={t:.6g}: halving the {int(flags.sum())} elements above "
                 f"{REFINE_FRACTION:g} space_tol needs N = {N} > N_max = {N_max} (axial tail {tails['axial']:.3g}, "
                 f"space_tol={space_tol:.3g}): raise N_max or space_tol", {"t": float(t), "tails": tails, "N": cur.N})
+        h_min = float(np.min(cur.cell.grid.h[flags])) / 2 if flags.any() else np.inf
+        if h_min < MIN_ELEMENT:
+            raise ConvergenceError(
+                f"the elements cannot follow the thread at t={t:.6g}: an element would be halved to {h_min:.3g} in s, "
+                f"below {MIN_ELEMENT:g} (axial tail {tails['axial']:.3g} above space_tol={space_tol:.3g}; at the "
+                "clamped corner the tail falls only slowly with h): raise space_tol",
+                {"t": float(t), "tails": tails, "N": cur.N})
         new = Run(cur.model, cur.Oh, cur.cell.map, cur.n, N, cur.ends, "elements",
                   edges=cur.cell.grid.split(flags, merge))
         ynew = _transferred(cur, new, ycur)
@@ -525,12 +549,16 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         "periodic": a thread periodic in z with mirror planes at z = 0 and z = L/2 (Fourier in
         the axial coordinate).  "paper": the paper's Fig. 1 set-up, the domain -L <= z <= L,
         symmetric about z = 0 and clamped at z = +-L (no slip, h = h0), computed on [0, L] with
-        a Legendre-Gauss-Lobatto basis; diagnostics are over the whole domain (volume 2L).  The
-        axial basis is global (dense matrices): runs are practical up to L of a few fastest
-        wavelengths (see docs/axisymmetric-dynamics.md); L = 100 at alpha = 50 is not.
-    basis : {None, "fourier", "lobatto"}
+        a Legendre-Gauss-Lobatto basis (default) or spectral elements; diagnostics are over the
+        whole domain (volume 2L).  The global bases have dense matrices and are practical up to L
+        of a few fastest wavelengths; the paper's L = 100 needs ``basis="elements"``
+        (docs/axisymmetric-dynamics.md).
+    basis : {None, "fourier", "lobatto", "elements"}
         Axial basis (None: Fourier for "periodic", Lobatto for "paper"; the Fourier basis cannot
         carry the clamp).  "lobatto" on a periodic cell is an independent check of a Fourier run.
+        "elements": spectral elements of degree 8 (:mod:`capelastic.numerics.spectral_elements`:
+        sparse matrices, SuperLU), graded at a clamp and refined locally (below); N and N_max
+        are then multiples of 8 (N = 8 K for K elements, up to 8192 and 16384).
     symmetric : bool
         True (default): the periodic thread is mirror-symmetric about z = 0 and z = L/2 and half a
         period is computed.  False: the whole period on the full-period Fourier grid
@@ -563,11 +591,15 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         BDF2 local error tolerances (on the positions), fixed step (no adaptivity), first step,
         Newton tolerance in the error-weighted norm.  The constraint rows (hence the volume) do not
         depend on it: after each accepted step they are restored to 1e-13 by Newton steps on the
-        constraint alone (the controller's ``project``).
+        constraint alone (the controller's ``project``; on spectral elements to 1e-13 or to the
+        rows' rounding floor where that is higher, below 1e-9).
     space_tol : float
         Largest axial spectral tail of the displacement fields accepted (the spatial error
         indicator, conservative: at the alpha = 50 equilibrium a tail of 1.7e-7 goes with errors
-        of 8e-9); above it the map is rebuilt on the current state, then N raised.
+        of 8e-9); above it the map is rebuilt on the current state, then N raised.  On spectral
+        elements instead every element whose own tail exceeds 0.1 space_tol is halved (and, in
+        the same event, neighbouring equal elements with tails below 3e-4 space_tol are merged);
+        the map is kept.
     remap_every : int
         Accepted steps between the tail checks (a multiple of it is where the checks happen, so
         a restarted run makes the same decisions).
