@@ -62,8 +62,11 @@ def run_alpha(alpha, path: Path, quick=False, wall_time=None):
               **(QUICK if quick else RUN))
     # ----------------------------------------------------------------------- Solve
     if path.exists():
-        done = ce.read_result(path)
-        if done.status in ("steady", "t_end"):
+        try:
+            done = ce.read_result(path)
+        except ce.CheckpointError:  # an interrupted run (killed, or stopped by an error): resume it
+            done = None
+        if done is not None and done.status in ("steady", "t_end"):
             return done
         return model.evolve(output=path, restart=path, wall_time=wall_time, **kw)
     return model.evolve(output=path, wall_time=wall_time, **kw)

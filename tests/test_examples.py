@@ -380,3 +380,15 @@ def test_fig1_paper_domain(tmp_path_factory):
     assert r.final_r_min < 0.9 < 1.1 < r.final_r_max
     again = mod.main(out=str(out), quick=True)["runs"][10.0]
     assert np.array_equal(again.h, r.h) and again.path == str(out.with_name("fig1_paper_domain_alpha10.h5"))
+    # a run stopped by its wall time, and a file left by an interrupted run, resume to the same end
+    import h5py
+
+    part = out.with_name("part.h5")
+    first = mod.run_alpha(10.0, part, quick=True, wall_time=0.5)
+    assert first.status == "wall_time"
+    with h5py.File(part, "a") as f:  # what a killed run leaves: no final attributes
+        del f.attrs["error_estimate"]
+    with pytest.raises(ce.CheckpointError):
+        ce.read_result(part)
+    res = mod.run_alpha(10.0, part, quick=True)
+    assert res.status == "t_end" and np.array_equal(res.h, r.h)

@@ -58,10 +58,11 @@ N_ZM_OUT = 65
 #: The constraint rows (|J - 1| per pressure mode) are restored to this after each step.
 CONSTRAINT_TOL = 1e-13
 #: ... or to where Newton steps on the constraint stop reducing it, if that is below this (the
-#: rounding floor of the rows rises with N and the stretch: measured 1.2e-13 on 48 elements,
-#: 1.1e-11 on 212 elements at L = 100, alpha = 50 with an axial stretch of 20; far below any
-#: truncation error a space_tol admits).
-ROUNDING_FLOOR = 1e-9
+#: floor of the rows -- the rounding of J and of the Schur solve -- rises with N and the axial
+#: stretch: measured 1.2e-13 on 48 elements, 1.1e-11 on 212 elements at L = 100, alpha = 50
+#: (stretch 20), 1.1e-9 on 285 elements at alpha = 500 (stretch 100); far below any truncation
+#: error a space_tol admits, and the volume drift it allows is in the run's diagnostics).
+ROUNDING_FLOOR = 1e-7
 #: A residual above this fraction of the previous one has stalled (a contraction slower than
 #: this -- a stale matrix in the step's projection -- goes on to CONSTRAINT_TOL).  Spectral
 #: elements only: the global bases keep the plain rule.
@@ -592,7 +593,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         Newton tolerance in the error-weighted norm.  The constraint rows (hence the volume) do not
         depend on it: after each accepted step they are restored to 1e-13 by Newton steps on the
         constraint alone (the controller's ``project``; on spectral elements to 1e-13 or to the
-        rows' rounding floor where that is higher, below 1e-9).
+        rows' rounding floor where that is higher, below 1e-7: a stall, not a slow contraction).
     space_tol : float
         Largest axial spectral tail of the displacement fields accepted (the spatial error
         indicator, conservative: at the alpha = 50 equilibrium a tail of 1.7e-7 goes with errors
