@@ -220,14 +220,25 @@ def resolution_tails(cell, x) -> dict:
     f = cell.unpack(x)
     g = cell.grid
     rad = ax = 0.0
-    floor = {"b": 0.0, "w": 1e-8 * cell.L}
     for key, nodes in (("b", cell.radial.t_b), ("w", cell.radial.t_z)):
         c = np.linalg.solve(Lg.legvander(2 * nodes - 1, len(nodes) - 1), f[key])
-        rad = max(rad, float(np.max(np.abs(c[-2:])) / max(np.max(np.abs(c)), floor[key])))
-        a = np.abs(g.even_series(f[key].T, end=0.5).T if key == "b" else g.odd_series(f[key].T).T)
+        a, scale = _axial_magnitudes(cell, f, key)
+        rad = max(rad, float(np.max(np.abs(c[-2:])) / max(np.max(np.abs(c)), _TAIL_FLOOR[key] * cell.L)))
         top = g.top_modes(a.shape[1]) if hasattr(g, "top_modes") else slice(2 * a.shape[1] // 3, None)
-        ax = max(ax, float(np.max(a[:, top]) / max(np.max(a), floor[key])))
+        ax = max(ax, float(np.max(a[:, top]) / scale))
     return {"radial": rad, "axial": ax}
+
+
+#: smallest reference of a field's relative tail, per unit L (w = z - Z is rounding noise on a cylinder)
+_TAIL_FLOOR = {"b": 0.0, "w": 1e-8}
+
+
+def _axial_magnitudes(cell, f, key):
+    """|axial series coefficients| of the field ``key`` (b or w, rows: radial nodes) and the scale
+    its tail is relative to (its largest coefficient, at least the floor)."""
+    g = cell.grid
+    a = np.abs(g.even_series(f[key].T, end=0.5).T if key == "b" else g.odd_series(f[key].T).T)
+    return a, max(np.max(a), _TAIL_FLOOR[key] * cell.L)
 
 
 def element_tails(cell, x) -> np.ndarray:
@@ -237,10 +248,10 @@ def element_tails(cell, x) -> np.ndarray:
     g = cell.grid
     f = cell.unpack(x)
     out = np.zeros(g.K)
-    for key, floor in (("b", 0.0), ("w", 1e-8 * cell.L)):
-        a = np.abs(g.even_series(f[key].T, end=0.5).T if key == "b" else g.odd_series(f[key].T).T)
+    for key in ("b", "w"):
+        a, scale = _axial_magnitudes(cell, f, key)
         top = np.max(a.reshape(a.shape[0], g.K, g.p + 1)[:, :, g.p - 1:], axis=(0, 2))
-        out = np.maximum(out, top / max(np.max(a), floor))
+        out = np.maximum(out, top / scale)
     return out
 
 
