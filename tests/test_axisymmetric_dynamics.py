@@ -285,6 +285,16 @@ def test_bad_input(nh10, kw, match):
         nh10.evolve(**base)
 
 
+def test_a_step_that_cannot_converge_is_an_error_naming_the_tails(nh10):
+    """A fixed step far too large for the nonlinear start: the Newton iteration fails and the run
+    stops with a ConvergenceError that says so and names both spectral tails (the radial one is
+    not adapted: n is the user's), never a returned state."""
+    with pytest.raises(ce.ConvergenceError, match=r"fixed step dt=50.*axial tail .* space_tol=1e-06; radial tail "
+                                                  r".* at n=6, which is not adapted") as exc:
+        nh10.evolve(Oh=1.0, length=16.0, n=6, N=16, amplitude=0.5, mode=1, dt=50.0, t_end=400.0, steady_tol=0.0)
+    assert exc.value.diagnostics["grid"][0] == 6 and set(exc.value.diagnostics["tails"]) == {"axial", "radial"}
+
+
 def test_grid_names_of_the_issue_are_the_same_parameters(nh10):
     """n_r, n_z (radial x axial points, as the paper counts them) are n, N."""
     kw = dict(Oh=1.0, length=10.0, t_end=1.0, steady_tol=0.0)

@@ -766,11 +766,17 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
             log.chunk(buf, m, t_before, tinfo[0], t_end)
             if status == -1:
                 d = dyn.diagnostics(yn)
+                tl = run.tails(yn)
+                # n is not adapted: name the radial tail, the usual suspect when the axial one is
+                # within space_tol (alpha = 500 on L = 100 stalled at n = 8 with a radial tail of 3e-3)
+                what = (f"Newton did not converge with the fixed step dt={dt_fixed:.6g}" if dt_fixed > 0 else
+                        "step size underflow (Newton / error control)")
                 raise ConvergenceError(
-                    f"full time stepping failed at t={tinfo[0]:.6g}: step size underflow (Newton / error control); "
-                    "the state may have left the material's domain or the grid is too coarse",
+                    f"full time stepping failed at t={tinfo[0]:.6g}: {what}; the state may have left the material's domain or the grid is too coarse (axial tail "
+                    f"{tl['axial']:.2g} against space_tol={float(space_tol):.2g}; radial tail {tl['radial']:.2g} at "
+                    f"n={run.n}, which is not adapted: if it is large, raise n)",
                     {"t": float(tinfo[0]), "dt": float(tinfo[2]), "steps": int(iinfo[1]), "rejected": int(iinfo[2]),
-                     "r_min": float(d[5]), "grid": [run.n, run.N], "tails": run.tails(yn)})
+                     "r_min": float(d[5]), "grid": [run.n, run.N], "tails": tl})
             if status == 3:
                 log.snapshot(run.snapshot(tinfo[0], yn))
                 next_snap = next_snapshot_time(next_snap, tinfo[0], snapshot_dt)
