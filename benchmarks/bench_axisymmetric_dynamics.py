@@ -66,7 +66,11 @@ def main(quick=False):
           f"r_max = {ref.r_max:.10f} (estimate {ref.error_estimate:.1e})")
     # warm the kernels (constitutive module load) outside the timings
     m.evolve(Oh=OH, length=L, n=6, N=16, amplitude=0.01, mode=1, t_end=0.1)
-    cases = [("capelastic", dict(n=8, N=32, space_tol=1e-4, rtol=1e-3)),
+    # n = 6 radial nodes: the radial resolution of n = 8 is far below the goal's 4e-7 (its errors
+    # are 1e-8); fewer nodes are the cheapest way to that error class (2026-12-18)
+    cases = [("capelastic", dict(n=6, N=40, space_tol=1e-4, rtol=1e-3)),
+             ("capelastic", dict(n=6, N=32, space_tol=1e-4, rtol=3e-3)),
+             ("capelastic", dict(n=8, N=32, space_tol=1e-4, rtol=1e-3)),
              ("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3)),
              ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3)),
              ("lobatto", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3, basis="lobatto")),
@@ -75,19 +79,19 @@ def main(quick=False):
         cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4)),
                   ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL)),
                   ("uniform map", dict(n=8, N=128, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL))]
-    print(f"\n{'method':12s} {'settings':34s} {'time s':>8s} {'error':>9s} {'steps':>6s} {'LU':>5s} "
+    print(f"\n{'method':12s} {'settings':42s} {'time s':>8s} {'error':>9s} {'steps':>6s} {'LU':>5s} "
           f"{'final (n, N)':>12s} {'rebuilds':>8s} {'t_steady':>9s}")
     rows = []
     for name, kw in cases:
         wall, err, r, msg = run_case(m, L, ref, **kw)
-        label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k in ("N", "space_tol", "rtol"))
+        label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k in ("n", "N", "space_tol", "rtol"))
         if r is None:
-            print(f"{name:12s} {label:34s} {wall:8.1f}   failed: {msg}")
+            print(f"{name:12s} {label:42s} {wall:8.1f}   failed: {msg}")
             continue
         s = r.stats
         rows.append((name, label, wall, err))
         note = "" if r.status == "steady" else f"  ({r.status}: not steady)"
-        print(f"{name:12s} {label:34s} {wall:8.1f} {err:9.2e} {s['accepted']:6d} {s['factorisations']:5d} "
+        print(f"{name:12s} {label:42s} {wall:8.1f} {err:9.2e} {s['accepted']:6d} {s['factorisations']:5d} "
               f"{str(tuple(s['final_grid'])):>12s} {len(r.remaps):8d} {r.t[-1]:9.3g}{note}")
     best = [w for n_, _, w, e in rows if n_ == "capelastic" and e <= GOAL_ERR]
     for target, peer in ((4e-7, 18.0), (3e-8, 88.0)):

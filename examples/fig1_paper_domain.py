@@ -107,7 +107,10 @@ def main(out=None, quick=False, alphas=None, wall_time=None) -> dict:
         ax.plot(z, h, "k-", z, -h, "k-", lw=0.7)
         ax.set_aspect("equal")
         ax.set_xlim(z[0], z[-1])
-        ax.set_ylabel(f"alpha = {a:g}", fontsize=8)
+        # inside the axes: a y label would sit on the tick labels of these flat panels
+        late = "" if r.status in ("steady", "t_end") else f" ({r.status})"
+        ax.text(0.005, 0.97, f"alpha = {a:g}, t = {r.t[-1]:.4g}{late}", transform=ax.transAxes, fontsize=8,
+                va="bottom", ha="left")
         ax.set_yticks([])
     fig.axes[-1].set_xlabel("z / h0")
     pm = phase_map(material, Oh=OH, alpha_range=(None, 1000.0), n_alpha=8 if quick else 24, dynamics_alpha=(),
