@@ -772,7 +772,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                 what = (f"Newton did not converge with the fixed step dt={dt_fixed:.6g}" if dt_fixed > 0 else
                         "step size underflow (Newton / error control)")
                 raise ConvergenceError(
-                    f"full time stepping failed at t={tinfo[0]:.6g}: {what}; the state may have left the material's domain or the grid is too coarse (axial tail "
+                    f"full time stepping failed at t={tinfo[0]:.6g}: {what}; the state may have left the "
+                    f"material's domain or the grid is too coarse (axial tail "
                     f"{tl['axial']:.2g} against space_tol={float(space_tol):.2g}; radial tail {tl['radial']:.2g} at "
                     f"n={run.n}, which is not adapted: if it is large, raise n)",
                     {"t": float(tinfo[0]), "dt": float(tinfo[2]), "steps": int(iinfo[1]), "rejected": int(iinfo[2]),
