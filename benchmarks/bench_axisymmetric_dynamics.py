@@ -45,6 +45,7 @@ import capelastic as ce
 ALPHA, OH = 50.0, 1.0
 GOAL_ERR, GOAL_TIME = 4e-7, 4.0
 BASELINE_WALL = 120.0  # the fixed-map baseline is stopped here if not steady
+REPEAT = 3  # timings of the rows near the goal: the median of this many runs
 
 
 def run_case(m, L, ref, **kw):
@@ -67,44 +68,58 @@ def main(quick=False):
     # warm the kernels (constitutive module load) outside the timings
     m.evolve(Oh=OH, length=L, n=6, N=16, amplitude=0.01, mode=1, t_end=0.1)
     # n = 6 radial nodes: the radial resolution of n = 8 is far below the goal's 4e-7 (its errors
-    # are 1e-8); fewer nodes are the cheapest way to that error class (2026-12-18)
-    cases = [("capelastic", dict(n=6, N=40, space_tol=1e-4, rtol=1e-3)),
-             ("capelastic", dict(n=6, N=32, space_tol=1e-4, rtol=3e-3)),
-             ("capelastic", dict(n=8, N=32, space_tol=1e-4, rtol=1e-3)),
-             ("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3)),
-             ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3)),
-             ("lobatto", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3, basis="lobatto")),
-             ("elements", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3, basis="elements"))]
+    # are 1e-8); fewer nodes are the cheapest way to that error class (2026-12-18).  The first row
+    # is the goal's row, fixed in advance (not the best of a scan); the n = 6 rows after it show how
+    # the time and the error move with the settings -- the final error is decided by the last
+    # rebuilt map, so it does not fall monotonically with space_tol (measured 2026-12-18: N = 32,
+    # space_tol 2e-4 ends at N = 72 and 4.6e-6, while N = 40 ends at N = 56 and 6e-8).  Rows near
+    # the goal are timed REPEAT times (median): the spread of one run is ~10 % on this machine.
+    cases = [("capelastic", dict(n=6, N=40, space_tol=1e-4, rtol=1e-3), REPEAT),
+             ("capelastic", dict(n=6, N=40, space_tol=2e-4, rtol=1e-3), REPEAT),
+             ("capelastic", dict(n=6, N=40, space_tol=2e-4, rtol=3e-3), REPEAT),
+             ("capelastic", dict(n=6, N=32, space_tol=1e-4, rtol=1e-3), 1),
+             ("capelastic", dict(n=6, N=32, space_tol=2e-4, rtol=1e-3), 1),
+             ("capelastic", dict(n=6, N=48, space_tol=1e-4, rtol=1e-3), 1),
+             ("capelastic", dict(n=8, N=32, space_tol=1e-4, rtol=1e-3), 1),
+             ("capelastic", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3), 1),
+             ("capelastic", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3), 1),
+             ("lobatto", dict(n=8, N=32, space_tol=1e-5, rtol=1e-3, basis="lobatto"), 1),
+             ("elements", dict(n=8, N=32, space_tol=1e-6, rtol=1e-3, basis="elements"), 1)]
     if not quick:
-        cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4)),
-                  ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL)),
-                  ("uniform map", dict(n=8, N=128, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL))]
+        cases += [("capelastic", dict(n=8, N=32, space_tol=1e-7, rtol=1e-4), 1),
+                  ("uniform map", dict(n=8, N=64, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL), 1),
+                  ("uniform map", dict(n=8, N=128, space_tol=1.0, rtol=1e-3, wall_time=BASELINE_WALL), 1)]
     print(f"\n{'method':12s} {'settings':42s} {'time s':>8s} {'error':>9s} {'steps':>6s} {'LU':>5s} "
           f"{'final (n, N)':>12s} {'rebuilds':>8s} {'t_steady':>9s}")
     rows = []
-    for name, kw in cases:
-        wall, err, r, msg = run_case(m, L, ref, **kw)
+    for name, kw, repeat in cases:
+        walls, errs = [], []
+        for _ in range(repeat):
+            wall, err, r, msg = run_case(m, L, ref, **kw)
+            walls.append(wall)
+            errs.append(err)
+        wall = float(np.median(walls))
         label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k in ("n", "N", "space_tol", "rtol"))
         if r is None:
             print(f"{name:12s} {label:42s} {wall:8.1f}   failed: {msg}")
             continue
+        if len(set(errs)) != 1:  # the runs are deterministic: a repeat that differs is a bug
+            print(f"  WARNING: repeated runs of {label} ended with different errors {errs}")
         s = r.stats
         rows.append((name, label, wall, err))
         note = "" if r.status == "steady" else f"  ({r.status}: not steady)"
-        print(f"{name:12s} {label:42s} {wall:8.1f} {err:9.2e} {s['accepted']:6d} {s['factorisations']:5d} "
-              f"{str(tuple(s['final_grid'])):>12s} {len(r.remaps):8d} {r.t[-1]:9.3g}{note}")
-    best = [w for n_, _, w, e in rows if n_ == "capelastic" and e <= GOAL_ERR]
+        spread = f"  (median of {repeat}: {min(walls):.2f}-{max(walls):.2f} s)" if repeat > 1 else ""
+        print(f"{name:12s} {label:42s} {wall:8.2f} {err:9.2e} {s['accepted']:6d} {s['factorisations']:5d} "
+              f"{str(tuple(s['final_grid'])):>12s} {len(r.remaps):8d} {r.t[-1]:9.3g}{note}{spread}")
     for target, peer in ((4e-7, 18.0), (3e-8, 88.0)):
         ok = [w for n_, _, w, e in rows if n_ == "capelastic" and e <= target]
         if ok:
-            print(f"error <= {target:g}: capelastic {min(ok):.1f} s, the quoted peer {peer:g} s "
+            print(f"error <= {target:g}: capelastic {min(ok):.2f} s (best row), the quoted peer {peer:g} s "
                   f"(ratio {peer / min(ok):.2g}; different machines)")
-    if best:
-        t = min(best)
-        print(f"\ngoal: error <= {GOAL_ERR:g} in <= {GOAL_TIME:g} s (5x the quoted peer's 18 s): "
-              f"{'met' if t <= GOAL_TIME else 'NOT met'} ({t:.1f} s; {18.0 / t:.2g}x the quoted peer)")
-    else:
-        print(f"\ngoal: error <= {GOAL_ERR:g}: not reached by any capelastic setting above")
+    name, label, t, e = rows[0]
+    met = e <= GOAL_ERR and t <= GOAL_TIME
+    print(f"\ngoal: error <= {GOAL_ERR:g} in <= {GOAL_TIME:g} s (5x the quoted peer's 18 s), on the goal's row "
+          f"({label}): {'met' if met else 'NOT met'} ({t:.2f} s, error {e:.2e}; {18.0 / t:.2g}x the quoted peer)")
 
     # linear growth rate at q = 2 pi / L
     q = 2 * math.pi / L

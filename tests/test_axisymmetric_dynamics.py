@@ -673,3 +673,29 @@ def test_full_period_random_start_conserves_momentum(nh10, monkeypatch, tmp_path
 def test_full_period_bad_input(nh10, kw, match):
     with pytest.raises(ValueError, match=match):
         nh10.evolve(**dict(_FULL_KW, **kw))
+
+
+@pytest.mark.parametrize("ends, basis", [("mirror", "fourier"), ("none", "fourier"), ("clamp", "lobatto"),
+                                         ("clamp", "elements")])
+def test_constraint_rows_and_their_jacobian_alone_equal_those_of_the_full_residual(ends, basis):
+    # the projections onto J = 1 evaluate the constraint rows alone; they must be the residual's
+    # rows exactly (same operations), on every axial basis, at a deformed state
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
+
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    N = 32
+    run = Run(m, 1.0, AxialMap.uniform(12.0), 6, N, ends, basis)
+    a, coef, ph = _perturbation(N, 0.2, None, 3, full=ends == "none")
+    y = _initial_state(run, a, coef, ph)
+    x = run.dyn.x_of(y)
+    x = x + 1e-3 * np.sin(np.arange(x.size))  # off the constraint: rows of order 1e-3
+    rows = run.cell.constraint_rows(x)
+    full = run.cell.residual(x)[run.dyn.nu:]
+    assert np.max(np.abs(full)) > 1e-5
+    np.testing.assert_array_equal(rows, full)
+    # and the constraint block assembled alone is the full Jacobian's, rescaled rows included
+    G = run.cell.constraint_jacobian(x)
+    Jf = run.cell.jacobian(x)
+    Jf = Jf.toarray() if hasattr(Jf, "toarray") else Jf
+    G = G.toarray() if hasattr(G, "toarray") else G
+    np.testing.assert_allclose(G, Jf[run.dyn.nu:, :run.dyn.nu], rtol=0, atol=1e-13 * np.max(np.abs(G)))

@@ -83,6 +83,9 @@ def axial_basis(ends: str, basis: str | None = None) -> str:
 
 PRIMS = ("b", "bt", "bs", "zt", "zs")
 
+#: axial operators that select nodal values (one 1 per column): their blocks are scatters
+SELECTIONS = ("Ie", "Eo")
+
 
 def kinematics(b, bt, bs, zt, zs, t, Zp, order: int = 2):
     r"""Deformation gradient :math:`(r_R, r_Z, z_R, z_Z, r/R)` and its derivatives with respect to
@@ -270,6 +273,7 @@ class AxisymmetricCell:
             o += self.sizes[k]
         self.n_dof = o
         self.S = {"Ie": g.Ie, "De": g.De, "Eo": g.Eo, "Do": g.Do, "Pc": self.Cp}
+        self._scatter_cache: dict = {}
         # primitive -> (field, radial op kind, s-op)
         self.prim_ops = {"b": ("b", 0, "Ie"), "bt": ("b", 1, "Ie"), "bs": ("b", 0, "De"),
                          "zt": ("w", 1, "Eo"), "zs": ("w", 0, "Do")}
@@ -314,14 +318,19 @@ class AxisymmetricCell:
 
     def s_of_Z(self, Z, tol: float = 1e-15):
         """Inverse of the discrete map on the computed interval 0 <= Z <= Z_end (Newton from the
-        nodal interpolant)."""
+        nodal interpolant), stopped at ``tol`` or when the correction stops decreasing: the
+        rounding floor of the series, which a tolerance of 1e-15 on s often lies below (measured:
+        without that stop most calls ran all 50 iterations, a twelfth of a full-dynamics run)."""
         Z = np.clip(np.asarray(Z, dtype=float), 0.0, self.Z_end)
         s = np.interp(Z, *self.node_table(self.Zk))
+        last = np.inf
         for _ in range(50):
             ds = (self.Z_of_s(s) - Z) / self.dZ_of_s(s)
             s = np.clip(s - ds, 0.0, self.grid.span)
-            if np.max(np.abs(ds), initial=0.0) < tol:
+            big = float(np.max(np.abs(ds), initial=0.0))
+            if big < tol or big > 0.5 * last:
                 break
+            last = big
         return s
 
     def node_table(self, values_at_nodes, end_value=None):
@@ -472,6 +481,20 @@ class AxisymmetricCell:
         g = self._grad_fields(self._local(x, 1))
         return self.pack(g["b"], g["w"], g["p"])
 
+    def constraint_rows(self, x) -> np.ndarray:
+        r"""The constraint rows of :meth:`residual` alone (:math:`J - 1` per pressure mode, the same
+        operations, hence the same values): the primitives at the pressure points only.  The
+        projections onto J = 1 after every step and every transfer evaluate these rows several
+        times; the full residual there spent four fifths of its time on the elastic and capillary
+        rows."""
+        fl = self.unpack(x)
+        up = self.primitives(fl, "p")
+        tp = self.t_pts["p"][:, None]
+        qt = up["b"] + tp * up["bt"]
+        J = 2 * (qt * up["zs"] - tp * up["bs"] * up["zt"]) * (1.0 / self.dZk)  # as jacobian_det
+        g = (self.Ap.T @ (self.weights["p"] * (J - 1)) @ self.Cp) / self.p_row_weight
+        return np.asarray(g, float).ravel()
+
     def residual_and_jacobian(self, x):
         """Residual and its exact Jacobian (dense on the global bases, whose s-derivative couples all
         nodes; a scipy sparse matrix on spectral elements)."""
@@ -481,9 +504,14 @@ class AxisymmetricCell:
 
     def constraint_jacobian(self, x) -> np.ndarray:
         """Rows of the constraint (J - 1 per pressure mode) differentiated with respect to the
-        displacement unknowns (the p-u block of :meth:`jacobian`, assembled alone: cheaper)."""
-        loc = self._local(x, 2)
-        return self._assemble({"e": {}, "s": {}, "p": {"Hup": loc["p"]["Hup"]}}, pu_only=True)
+        displacement unknowns (the p-u block of :meth:`jacobian`, assembled alone: cheaper; the
+        derivatives of J at the pressure points only, as in :meth:`_local`)."""
+        up = self.primitives(self.unpack(x), "p")
+        tp = self.t_pts["p"][:, None]
+        _, dJ = jacobian_det(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], tp, self.dZk)
+        cp = self.weights["p"]
+        Hup = {v: -cp * dJ[i] for i, v in enumerate(PRIMS)}
+        return self._assemble({"e": {}, "s": {}, "p": {"Hup": Hup}}, pu_only=True)
 
     def jacobian(self, x):
         return self.residual_and_jacobian(x)[1]
@@ -519,38 +547,64 @@ class AxisymmetricCell:
         if self.sparse:
             return self._assemble_elements(groups, row0, scale_p_rows, pu_only)
         Jm = np.zeros((self.sizes["p"], row0) if pu_only else (self.n_dof, self.n_dof))
+        flat = Jm.reshape(-1)
         for (fu, su, fv, sv), Cm in groups.items():
             Su, Sv = self.S[su], self.S[sv]
             nm, ni, nj = Cm.shape
-            if su in ("Ie", "Eo") and sv in ("Ie", "Eo"):
-                # two selections: blk[i, k, j, l] = [sel_u(k) == sel_v(l)] C[sel_u(k), i, j]
-                blk = np.zeros((ni, Su.shape[1], nj, Sv.shape[1]))
-                mk = np.argmax(Su, axis=0)
-                ml = np.argmax(Sv, axis=0)
-                for kk, m in enumerate(mk):
-                    ll = np.nonzero(ml == m)[0]
-                    if ll.size:
-                        blk[:, kk, :, ll[0]] = Cm[m]
-            elif su in ("Ie", "Eo"):
-                # one selection, m = sel_u(k): blk[i, k, j, l] = C[m, i, j] Sv[m, l] -- no sum over
-                # m (the general branch below costs N times more for these half of the groups)
-                mk = np.argmax(Su, axis=0)
-                blk = np.einsum("kij,kl->ikjl", Cm[mk], Sv[mk])
-            elif sv in ("Ie", "Eo"):
-                ml = np.argmax(Sv, axis=0)
-                blk = np.einsum("lij,lk->ikjl", Cm[ml], Su[ml])
-            else:
-                # blk[i, k, j, l] = sum_m Su[m, k] Sv[m, l] C[m, i, j]
-                T = (Su[:, :, None] * Sv[:, None, :]).reshape(nm, -1)
-                blk = (T.T @ Cm.reshape(nm, -1)).reshape(Su.shape[1], Sv.shape[1], ni, nj).transpose(2, 0, 3, 1)
             ou, ov = self.offsets[fu] - row0, self.offsets[fv]
-            Jm[ou:ou + self.sizes[fu], ov:ov + self.sizes[fv]] += blk.reshape(self.sizes[fu], self.sizes[fv])
+            if su in SELECTIONS and sv in SELECTIONS:
+                # two selections: J[(i, k), (j, l)] += C[m, i, j] where sel_u(k) = sel_v(l) = m, a
+                # scatter of nm ni nj values (their flat positions cached per cell: no flops)
+                idx, m = self._scatter(fu, su, fv, sv, ni, nj, ou, ov, Jm.shape[1])
+                flat[idx] += Cm[m].ravel()
+                continue
+            if su in SELECTIONS:
+                # one selection, m = sel_u(k): blk[i, k, j, l] = C[m, i, j] Sv[m, l] -- no sum over
+                # m (the general branch below costs N times more for these half of the groups);
+                # a broadcast product written in the block's own order (an einsum into the
+                # transposed order was twice as slow)
+                mk = np.argmax(Su, axis=0)
+                blk = Cm[mk].transpose(1, 0, 2)[:, :, :, None] * Sv[mk][None, :, None, :]
+            elif sv in SELECTIONS:
+                ml = np.argmax(Sv, axis=0)
+                blk = Su[ml].T[None, :, None, :] * Cm[ml].transpose(1, 2, 0)[:, None, :, :]
+            else:
+                # blk[i, k, j, l] = sum_m Su[m, k] (C[m, i, j] Sv[m, l]): one product of Su^T with
+                # an (nm, ni nj nl) matrix (the former (k l)-by-m product was 5x slower)
+                Y = (Cm.reshape(nm, ni * nj)[:, :, None] * Sv[:, None, :]).reshape(nm, -1)
+                blk = (Su.T @ Y).reshape(Su.shape[1], ni, nj, Sv.shape[1]).transpose(1, 0, 2, 3)
+            # added through a 4-index view of the block (splitting the axes of a slice is always a
+            # view): reshaping the transposed blk to 2-D would copy it (a third of the assembly)
+            view = Jm[ou:ou + self.sizes[fu], ov:ov + self.sizes[fv]].reshape(ni, Su.shape[1], nj, Sv.shape[1])
+            view += blk
         if pu_only:
             return Jm * (-1.0 / self.p_row_weight.ravel())[:, None] if scale_p_rows else Jm
         if scale_p_rows:
             sl = self.field_slices()["p"]
             Jm[sl] *= (-1.0 / self.p_row_weight.ravel())[:, None]
         return Jm
+
+    def _scatter(self, fu, su, fv, sv, ni, nj, ou, ov, ncol):
+        """(flat positions in the dense matrix, point of each) of the entries of a block between
+        two selection operators (cached: they depend on the cell only)."""
+        key = (fu, su, fv, sv, ou, ov, ncol)
+        hit = self._scatter_cache.get(key)
+        if hit is None:
+            Su, Sv = self.S[su], self.S[sv]
+            K, Lv = Su.shape[1], Sv.shape[1]
+            mk, ml = np.argmax(Su, axis=0), np.argmax(Sv, axis=0)
+            first = {}
+            for ll, m in enumerate(ml):  # the first column selecting each point
+                first.setdefault(int(m), ll)
+            kk = np.array([k for k, m in enumerate(mk) if int(m) in first], dtype=np.intp)
+            ll = np.array([first[int(mk[k])] for k in kk], dtype=np.intp)
+            i = np.arange(ni)[None, :, None]
+            j = np.arange(nj)[None, None, :]
+            rows = ou + i * K + kk[:, None, None]
+            cols = ov + j * Lv + ll[:, None, None]
+            hit = ((rows * ncol + cols).ravel(), mk[kk])
+            self._scatter_cache[key] = hit
+        return hit
 
     def _assemble_elements(self, groups, row0, scale_p_rows, pu_only):
         r"""The sparse matrix of the grouped point Hessians on the spectral elements:

@@ -279,7 +279,7 @@ class AxisymmetricDynamics:
         """The constraint rows (J - 1 per pressure mode) at y, or None outside the domain."""
         try:
             with np.errstate(divide="raise", over="raise", invalid="raise"):
-                return self.cell.residual(self.x_of(y))[self.nu:]
+                return self.cell.constraint_rows(self.x_of(y))
         except (FloatingPointError, ZeroDivisionError, ValueError):
             return None
 

@@ -18,6 +18,8 @@
   series of smooth functions and their monotone inverses;
 * :mod:`~capelastic.numerics.fourier` -- the mirror-folded Fourier grid (cosine/sine fields between
   two mirror planes);
+* :mod:`~capelastic.numerics.series_kernels` -- compiled Clenshaw (Chebyshev) and unit-circle
+  Horner (Fourier) evaluation of long series at many points, for the axial map rebuilds;
 * :mod:`~capelastic.numerics.pseudo_transient` -- damped Newton with a stretch limiter and chord
   steps, pseudo-transient continuation (for large dense systems with an admissible set).
 

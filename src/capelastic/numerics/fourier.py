@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from .axial_basis import VandermondeBasis
+from .series_kernels import horner_unit_circle
 
 __all__ = ["MirrorGrid", "PeriodicGrid", "periodic_derivative"]
 
@@ -195,6 +196,9 @@ def _trig_series(coefficients, s, derivative: int, first: int):
     m = np.arange(first, first + c.shape[-1])
     w = c * (1j * m) ** int(derivative) if derivative else c.astype(complex)
     z = np.exp(1j * np.asarray(s, dtype=float))
+    if c.ndim == 1 and c.size:  # the common case, compiled (the points innermost)
+        acc = horner_unit_circle(w, z)
+        return acc * z if first else acc
     acc = np.zeros(np.broadcast_shapes(z.shape, c.shape[:-1]), dtype=complex)
     for k in range(c.shape[-1] - 1, -1, -1):
         acc = acc * z + w[..., k]

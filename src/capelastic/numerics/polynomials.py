@@ -7,7 +7,9 @@ r"""Polynomial tools on [0, 1] and Chebyshev series of smooth functions.
 * :func:`chebfun` -- Chebyshev coefficients of a smooth vectorised function on an interval, the
   degree doubled until the tail is at rounding level;
 * :class:`MonotoneSeries` -- an increasing function given by its Chebyshev series, with its
-  inverse by safeguarded Newton (used for the axial maps of the full axisymmetric model).
+  inverse by safeguarded Newton (used for the axial maps of the full axisymmetric model); its
+  evaluations are the compiled Clenshaw recurrence of
+  :func:`~capelastic.numerics.series_kernels.chebyshev_values`.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import chebyshev as C
+
+from .series_kernels import chebyshev_values
 
 __all__ = ["gauss_legendre01", "gauss_radau01", "lagrange_matrices", "chebfun", "MonotoneSeries"]
 
@@ -132,7 +136,7 @@ class MonotoneSeries:
         self.a, self.b = float(a), float(b)
         self.dc = C.chebder(self.c) * (2 / (self.b - self.a))
         self._xs = np.linspace(-1, 1, 1025)
-        self._ys = C.chebval(self._xs, self.c)
+        self._ys = chebyshev_values(self._xs, self.c)
         if not np.all(np.diff(self._ys) > 0):
             raise ValueError("MonotoneSeries: the series is not increasing on its interval")
 
@@ -140,10 +144,10 @@ class MonotoneSeries:
         return 2 * (np.asarray(u, dtype=float) - self.a) / (self.b - self.a) - 1
 
     def __call__(self, u):
-        return C.chebval(self._x(u), self.c)
+        return chebyshev_values(self._x(u), self.c)
 
     def derivative(self, u):
-        return C.chebval(self._x(u), self.dc)
+        return chebyshev_values(self._x(u), self.dc)
 
     def inverse(self, y, tol: float = 1e-14):
         """u in [a, b] with f(u) = y (clipped to the interval)."""
@@ -152,7 +156,7 @@ class MonotoneSeries:
         h = (self.b - self.a) / 2
         last = np.inf
         for _ in range(40):
-            dx = (C.chebval(x, self.c) - y) / (C.chebval(x, self.dc) * h)
+            dx = (chebyshev_values(x, self.c) - y) / (chebyshev_values(x, self.dc) * h)
             x = np.clip(x - dx, -1, 1)
             big = float(np.max(np.abs(dx), initial=0.0))
             if big < tol or big > 0.5 * last:

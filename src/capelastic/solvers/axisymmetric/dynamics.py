@@ -180,7 +180,7 @@ class Run:
         floor = ROUNDING_FLOOR if c.sparse else 0.0  # the global bases: as before
         for _ in range(8):
             x = d.x_of(y)
-            g = c.residual(x)[d.nu:]
+            g = c.constraint_rows(x)
             res = float(np.max(np.abs(g)))
             # converged, or stalled at the rounding floor of the rows (Newton converges
             # quadratically: a residual that no longer falls is rounding; see ROUNDING_FLOOR)
