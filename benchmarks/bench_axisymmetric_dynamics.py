@@ -24,11 +24,13 @@ that carries the paper's clamp) instead of the Fourier one: the price of the pol
 Then the linear growth rate measured from a 1e-6 mode (q = 2 pi / L) against the eigenproblem
 (``m.growth_rate``; the issue quotes the exact 0.0993824).
 
-Last, the paper's clamped domain (``boundary="paper"``, -L..L with L = 12, alpha = 10, Oh = 1, 5 %
+Then the paper's clamped domain (``boundary="paper"``, -L..L with L = 12, alpha = 10, Oh = 1, 5 %
 of mode 2, to t = 30 with a fixed step 0.1: a transient, the clamp loaded): the error of the final
 r_max against a fixed uniform-map run at N = 160, for the adaptive run (``space_tol``) and for fixed uniform maps,
 on the global Lobatto basis and on spectral elements (``basis="elements"``: degree 8, graded at the clamp,
-refined locally).  Then the cost of one Newton matrix (assembly + LU) against the number of unknowns:
+refined locally).  Then a start without mirror symmetry on a whole period (``symmetric=False``,
+alpha = 10, to rest): maps rebuilt on the whole period against a fixed uniform map.  Last, the cost
+of one Newton matrix (assembly + LU) against the number of unknowns:
 dense LAPACK on the global basis, sparse SuperLU on the elements -- what decides whether the
 paper's L = 100 is reachable (its run: benchmarks/bench_fig1.py).
 Benchmarks are not tests: nothing is asserted.
@@ -133,6 +135,7 @@ def main(quick=False):
     print(f"\nlinear growth rate at q = {q:.6f}: measured {rate:.7f}, eigenproblem {exact:.7f} "
           f"(relative error {abs(rate - exact) / exact:.1e}; the quoted peer: 6e-4), {wall:.1f} s")
     paper_domain(quick)
+    whole_period(quick)
     linear_algebra_scaling(quick)
 
 
@@ -167,6 +170,40 @@ def paper_domain(quick=False):
         label = ", ".join(f"{k}={v:g}" for k, v in c.items() if k != "basis")
         print(f"{name:12s} {label:26s} {wall:8.1f} {abs(r.final_r_max - ref.final_r_max):9.2e} "
               f"{str(tuple(r.stats['final_grid'])):>12s} {len(r.remaps):8d} {r.error_estimate:8.1e}")
+
+
+def whole_period(quick=False):
+    """A start without mirror symmetry on one whole period (``symmetric=False``): alpha = 10, a
+    random 5 % start with random phases (seed 3), to rest (steady_tol 1e-6).  The error of the
+    final r_min, r_max against ``periodic_state`` (the bead forms where the start puts it; the
+    radii do not depend on where).  Rows: maps rebuilt on the whole period's surface, against the
+    baseline of a fixed uniform map (the former behaviour raised N on the uniform map: N = 192 at
+    the end, 79 s, measured 2026-12-18)."""
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    L = 2 * math.pi / m.fastest_mode(OH).q
+    ref = m.periodic_state(L)
+    kw = dict(Oh=OH, length=L, symmetric=False, n=8, amplitude=0.05, mode=None, seed=3, steady_tol=1e-6, rtol=1e-3)
+    print(f"\nwhole period, no symmetry (alpha = 10, L = {L:.6f}, random 5 % start, to rest): reference r_min = "
+          f"{ref.r_min:.10f}, r_max = {ref.r_max:.10f}")
+    print(f"{'method':12s} {'settings':26s} {'time s':>8s} {'error':>9s} {'steps':>6s} {'final (n, N)':>12s} "
+          f"{'rebuilds':>8s}")
+    cases = [("capelastic", dict(N=32, space_tol=1e-5)), ("capelastic", dict(N=32, space_tol=1e-6)),
+             ("uniform map", dict(N=192, space_tol=1.0, wall_time=BASELINE_WALL))]
+    if not quick:
+        cases.insert(2, ("uniform map", dict(N=128, space_tol=1.0, wall_time=BASELINE_WALL)))
+    for name, c in cases:
+        t0 = time.perf_counter()
+        label = ", ".join(f"{k}={v:g}" for k, v in c.items() if k != "wall_time")
+        try:
+            r = m.evolve(N_max=512, **c, **kw)
+        except ce.CapelasticError as exc:
+            print(f"{name:12s} {label:26s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:80]}")
+            continue
+        wall = time.perf_counter() - t0
+        err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))
+        note = "" if r.status == "steady" else f"  ({r.status}: not steady)"
+        print(f"{name:12s} {label:26s} {wall:8.1f} {err:9.2e} {r.stats['accepted']:6d} "
+              f"{str(tuple(r.stats['final_grid'])):>12s} {len(r.remaps):8d}{note}")
 
 
 def linear_algebra_scaling(quick=False):

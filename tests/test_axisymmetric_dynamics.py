@@ -633,7 +633,8 @@ def test_full_period_symmetric_start_equals_the_half_cell_and_stays_symmetric(nh
 def test_full_period_random_start_conserves_momentum(nh10, monkeypatch, tmp_path):
     """A random start without mirror symmetry (random phases): the axial momentum stays zero to
     rounding at every step (it is not zero by construction here), the volume stays L, the energy
-    decays, and the state is really not symmetric; N is raised on the uniform map as needed."""
+    decays, and the state is really not symmetric; the map is rebuilt on the non-symmetric surface
+    (a whole-period map) and the run resumes bit for bit through those rebuilds."""
     from capelastic.solvers.axisymmetric import dynamics as D
 
     mom = []
@@ -654,8 +655,8 @@ def test_full_period_random_start_conserves_momentum(nh10, monkeypatch, tmp_path
     # z = 0 and z = L are the same point of the periodic thread, though the material point Z = 0
     # has moved (no mirror plane pins it): the surface samples are periodic
     assert abs(r.h[0] - r.h[-1]) < 1e-10 and np.abs(r.snapshot_h[:, 0] - r.snapshot_h[:, -1]).max() < 1e-10
-    assert r.stats["final_grid"][1] > 24 and r.remaps and r.params["symmetric"] is False
-    assert all(rec["map_kept"] for rec in r.remaps)  # the uniform map, N raised
+    assert r.remaps and r.params["symmetric"] is False
+    assert any(not rec["map_kept"] for rec in r.remaps)  # maps rebuilt on the whole period
     back = ce.read_result(tmp_path / "full.h5")
     assert back.params["symmetric"] is False and np.array_equal(back.h, r.h)
     kw = dict(_FULL_KW, mode=None, seed=4, amplitude=0.2, t_end=10.0, space_tol=1e-6)
@@ -699,3 +700,66 @@ def test_constraint_rows_and_their_jacobian_alone_equal_those_of_the_full_residu
     Jf = Jf.toarray() if hasattr(Jf, "toarray") else Jf
     G = G.toarray() if hasattr(G, "toarray") else G
     np.testing.assert_allclose(G, Jf[run.dyn.nu:, :run.dyn.nu], rtol=0, atol=1e-13 * np.max(np.abs(G)))
+
+
+def test_whole_period_map_of_a_symmetric_surface_is_the_half_cell_map_and_its_mirror(nh10):
+    # the map rebuilt on a whole period (no mirror plane assumed) is, on a mirror-symmetric
+    # surface, the half cell's map on [0, pi] and its mirror image on [pi, 2 pi]
+    from capelastic.models.axisymmetric_fields import map_from_state
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
+
+    L, N = 24.8437627692, 32
+    half = Run(nh10, 1.0, AxialMap.uniform(L), 8, N, "mirror", None)
+    full = Run(nh10, 1.0, AxialMap.uniform(L), 8, N, "none", None)
+    yh = _initial_state(half, *_perturbation(N, 0.3, 1, None)[:2])
+    yf = _initial_state(full, *_perturbation(N, 0.3, 1, None, full=True)[:2])
+    mh = map_from_state(half.cell, half.dyn.x_of(yh))
+    mf = map_from_state(full.cell, full.dyn.x_of(yf))
+    assert (mh.span, mf.span) == (np.pi, 2 * np.pi)
+    s = np.linspace(0.0, np.pi, 1001)
+    dz = mh.dZ(s)
+    assert np.max(dz) / np.min(dz) > 1.2  # a graded map, not the uniform one
+    assert np.max(np.abs(mf.Z(s) - mh.Z(s))) < 1e-12 * L
+    assert np.max(np.abs(mf.Z(2 * np.pi - s) - (L - mf.Z(s)))) < 1e-12 * L
+    with pytest.raises(ValueError, match="whole period"):
+        AxisymmetricCell(nh10, mf, 6, 16)  # a whole period's map on a half cell
+    with pytest.raises(ValueError, match="span"):
+        AxialMap(L, [L / 4, L / 4], span=1.0)
+
+
+def test_surface_extrema_are_located_not_sampled(nh10):
+    # on a whole period the bead sits anywhere: the extremum between the 4N + 1 samples is located
+    # (Newton on the interpolant); an independent bounded minimisation of the same interpolant agrees
+    from scipy.optimize import minimize_scalar
+
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
+
+    N = 16
+    run = Run(nh10, 1.0, AxialMap.uniform(14.0), 6, N, "none", None)
+    a, coef, ph = _perturbation(N, 0.3, None, 7, full=True)
+    y = _initial_state(run, a, coef, ph)
+    dyn = run.dyn
+    lo, hi = dyn.surface_extrema(y)
+    ss = np.linspace(0.0, 2 * np.pi, 4 * N + 1)
+    r = dyn.surface_radius(y, ss)
+    for f, j, got in ((lambda s: dyn.surface_radius(y, np.array([s]))[0], int(np.argmin(r)), lo),
+                      (lambda s: -dyn.surface_radius(y, np.array([s]))[0], int(np.argmax(r)), -hi)):
+        ref = minimize_scalar(f, bounds=(ss[max(j - 1, 0)], ss[min(j + 1, len(ss) - 1)]), method="bounded",
+                              options={"xatol": 1e-12})
+        assert abs(ref.fun - got) < 1e-12
+    assert lo < r.min() - 1e-6 or hi > r.max() + 1e-6  # the samples alone would have been off
+
+
+def test_whole_period_random_start_follows_the_thread_to_the_periodic_state(nh10):
+    # a non-symmetric start on a whole period: the maps rebuilt on the surface follow the bead
+    # wherever it forms; the steady state is the periodic state (moved along the axis), within the
+    # run's own error estimate, on N <= 64 (the uniform map needed N = 192 for the same run)
+    L = 2 * math.pi / nh10.fastest_mode(1.0).q
+    ref = nh10.periodic_state(L)
+    r = nh10.evolve(Oh=1.0, length=L, symmetric=False, n=8, N=32, amplitude=0.05, mode=None, seed=3,
+                    steady_tol=1e-6, rtol=1e-3, space_tol=1e-5)
+    assert r.status == "steady"
+    assert any(not rec["map_kept"] for rec in r.remaps) and r.stats["final_grid"][1] <= 64
+    err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))
+    assert err < r.error_estimate <= 1e-5
+    assert np.abs(r.volume - L).max() < 1e-10 * L

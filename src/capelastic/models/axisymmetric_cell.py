@@ -252,6 +252,9 @@ class AxisymmetricCell:
                  "elements": lambda: ElementGrid(N, right=ends, edges=edges),
                  "fourier": lambda: PeriodicGrid(N) if ends == "none" else MirrorGrid(N)}
         self.grid = g = grids[basis]()
+        if getattr(amap, "span", np.pi) > g.span:
+            raise ValueError(f"the axial map covers s in [0, {amap.span:.6g}], more than the grid's [0, {g.span:.6g}]: a "
+                             "whole period's map on a half cell")
         #: local axial basis: sparse operators and matrices (assembled element by element)
         self.sparse = bool(getattr(g, "sparse", False))
         self.ends, self.basis = ends, basis

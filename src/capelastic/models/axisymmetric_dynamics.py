@@ -394,10 +394,42 @@ class AxisymmetricDynamics:
         tb = c.radial.t_b[:, None]
         vr = np.sqrt(tb) * np.abs(fv["b"]) / np.sqrt(2 * fl["b"])
         vmax = float(max(np.max(vr), np.max(np.abs(fv["w"]), initial=0.0)))
+        r_lo, r_hi = self.surface_extrema(y)
+        return np.array([vol, to_full * (parts["elastic"] + parts["surface"]), kin, diss, vmax, r_lo, r_hi])
+
+    def surface_extrema(self, y) -> tuple:
+        r"""(min, max) of the current surface radius, located, not sampled: the extreme samples of
+        4N + 1 points, then Newton on :math:`\partial_s b = 0` of the surface's spectral interpolant
+        within one sample spacing of them.  A sampled value alone is off by
+        :math:`	frac12|h''|\,\delta z^2` wherever the extremum lies between samples (measured: 2.3e-4
+        on a full period at N = 32, where a bead sits anywhere; on a half cell the extrema lie on the
+        mirror planes, which are samples).  The located value is kept only where it is more extreme
+        than the sample (never worse)."""
+        c = self.cell
+        g = c.grid
+        bs = self._fields(y[self.su])["b"][-1]
+        coef = g.even_series(bs, end=0.5)
         ss = np.linspace(0.0, g.span, 4 * g.N + 1)
         r = self.surface_radius(y, ss)
-        return np.array([vol, to_full * (parts["elastic"] + parts["surface"]), kin, diss, vmax, float(r.min()),
-                         float(r.max())])
+        ds = ss[1] - ss[0]
+        out = []
+        for j, sign in ((int(np.argmin(r)), -1.0), (int(np.argmax(r)), 1.0)):
+            lo, hi = max(ss[j] - ds, 0.0), min(ss[j] + ds, g.span)
+            s = ss[j]
+            for _ in range(30):
+                d1 = float(g.eval_even(coef, np.array([s]), 1)[0])
+                d2 = float(g.eval_even(coef, np.array([s]), 2)[0])
+                if d2 == 0.0 or not np.isfinite(d1 / d2):
+                    break
+                s_new = min(max(s - d1 / d2, lo), hi)
+                if abs(s_new - s) <= 1e-15 * g.span:
+                    s = s_new
+                    break
+                s = s_new
+            bv = float(g.eval_even(coef, np.array([s]))[0]) if np.isfinite(s) else -1.0
+            rs = float(np.sqrt(2 * bv)) if bv > 0 else float(r[j])
+            out.append(sign * max(sign * rs, sign * float(r[j])))
+        return out[0], out[1]
 
     def axial_momentum(self, y) -> float:
         r"""Total axial momentum of the computed interval, :math:`\alpha\int\dot z\,R\,\mathrm dR\,\mathrm dZ`

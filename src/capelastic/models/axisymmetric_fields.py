@@ -308,6 +308,11 @@ class SurfaceShape:
         w = g.odd_series(f["w"][-1]) * sig_o
         self.cell, self.L = cell, cell.L
         self._b, self._w = b, w
+        #: a whole period with no mirror plane (the full-period grid): z in [0, L), s in [0, 2 pi]
+        self.full = cell.ends == "none"
+        self._span = 2 * np.pi if self.full else np.pi
+        #: current z of the surface point at s = 0 (Z = 0): 0 on a mirror plane, any on a whole period
+        self.z0 = float(self._z(np.array([0.0]))[0]) if self.full else 0.0
 
     def _z(self, s, d=0):
         c = self.cell
@@ -317,21 +322,29 @@ class SurfaceShape:
         return c.dZ_of_s(s, d - 1) + g.eval_odd(self._w, s, d)
 
     def s_of_z(self, z):
-        z = np.clip(np.asarray(z, dtype=float), 0.0, self.L / 2)
-        ss = np.linspace(0.0, np.pi, 4 * self.cell.grid.N + 1)
+        span = self._span
+        z = np.clip(np.asarray(z, dtype=float), self.z0, self.z0 + self.L * span / (2 * np.pi))
+        ss = np.linspace(0.0, span, 4 * self.cell.grid.N + 1)
         s = np.interp(z, self._z(ss), ss)
+        last = np.inf
         for _ in range(60):
             ds = (self._z(s) - z) / self._z(s, 1)
-            s = np.clip(s - ds, 0.0, np.pi)
-            if np.max(np.abs(ds), initial=0.0) < 1e-14:
+            s = np.clip(s - ds, 0.0, span)
+            big = float(np.max(np.abs(ds), initial=0.0))
+            if big < 1e-14 or big > 0.5 * last:  # converged, or at the rounding floor
                 break
+            last = big
         return s
 
     def __call__(self, z):
         z = np.asarray(z, dtype=float)
         zm = np.mod(z, self.L)
-        zm = np.where(zm > self.L / 2, self.L - zm, zm)  # mirror planes at 0 and L/2
-        sign = np.where(np.mod(z, self.L) > self.L / 2, -1.0, 1.0)
+        if self.full:  # no mirror plane: the period itself, [z0, z0 + L)
+            zm = self.z0 + np.mod(z - self.z0, self.L)
+            sign = np.ones_like(zm)
+        else:
+            zm = np.where(zm > self.L / 2, self.L - zm, zm)  # mirror planes at 0 and L/2
+            sign = np.where(np.mod(z, self.L) > self.L / 2, -1.0, 1.0)
         s = self.s_of_z(zm)
         b, bs, bss = (self.cell.grid.eval_even(self._b, s, d) for d in (0, 1, 2))
         zs, zss = self._z(s, 1), self._z(s, 2)

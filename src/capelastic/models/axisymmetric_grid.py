@@ -121,6 +121,30 @@ def _cluster_bump(shape, A: float = 10.0):
     return periodic_bump(L, float(zz[j]), float((h.max() - h.min()) / abs(hp[j])), A)
 
 
+def _cluster_bumps_full(shape, A: float = 10.0):
+    r"""The monitor's bumps on a whole period with no mirror plane: one single (not mirrored)
+    periodic Lorentzian at the steepest rising and one at the steepest falling point of ``shape``,
+    each of the width of :func:`_cluster_bump`; None for a flat shape.  On a mirror-symmetric shape
+    the two are the mirror pair of the half cell's bump."""
+    L = shape.L
+    zz = np.linspace(0, L, 16001)[:-1]
+    h, hp, _ = shape(zz)
+    up, down = int(np.argmax(hp)), int(np.argmin(hp))
+    if max(abs(hp[up]), abs(hp[down])) < 1e-12:
+        return None
+    dh = float(h.max() - h.min())
+    parts = [single_periodic_bump(L, float(zz[j]), dh / abs(hp[j]), A) for j in (up, down) if abs(hp[j]) >= 1e-12]
+    return lambda z: sum(p(z) for p in parts)
+
+
+def single_periodic_bump(L: float, zj: float, w: float, A: float = 10.0):
+    r""":math:`A\,P(\theta - \theta_j)(1-\rho)/(1+\rho)`: one periodic Lorentzian of height ~A and
+    half-width w at z = zj (one half of :func:`periodic_bump`'s mirror pair)."""
+    rho = np.exp(-2 * np.pi * w / L)
+    thj = 2 * np.pi * zj / L
+    return lambda z: A * (1 - rho**2) / (1 - 2 * rho * np.cos(2 * np.pi * z / L - thj) + rho**2) * (1 - rho) / (1 + rho)
+
+
 def periodic_bump(L: float, zj: float, w: float, A: float = 10.0):
     r""":math:`A[P(\theta - \theta_j) + P(\theta + \theta_j)](1-\rho)/(1+\rho)`,
     :math:`P(\theta) = (1-\rho^2)/(1 - 2\rho\cos\theta + \rho^2)`, :math:`\theta = 2\pi z/L`,
@@ -158,9 +182,14 @@ class AxialMap:
     :math:`\sum_k w_k\mathcal Z'(s_k) = L/2` exactly (the discrete volume is then exact).
     """
 
-    def __init__(self, period: float, coefficients, *, slender_z=None):
+    def __init__(self, period: float, coefficients, *, span: float = np.pi, slender_z=None):
         self.L = float(period)
-        self.series = MonotoneSeries(coefficients, 0.0, np.pi)
+        if span not in (np.pi, 2 * np.pi):
+            raise ValueError(f"span={span!r}: an axial map covers s in [0, pi] (half cell) or [0, 2 pi] (a whole "
+                             "period)")
+        #: the interval [0, span] of s: pi (half cell, Z(pi) = L/2) or 2 pi (whole period, Z(2 pi) = L)
+        self.span = float(span)
+        self.series = MonotoneSeries(coefficients, 0.0, self.span)
         #: current positions z(s) of the nodes in slender kinematics (initial guess), if known
         self.slender_z = slender_z
 
@@ -186,14 +215,29 @@ class AxialMap:
         is below 1e-14), integrated exactly; :math:`\sigma(z) = \sigma_k` is solved by Newton.  Then
         :math:`Z(z) = \int_0^z h^2` scaled to L/2 at the neck, and :math:`\mathcal Z(s)` is itself
         a Chebyshev series in s (its end values corrected to be exact).
+
+        A shape with ``full = True`` is a whole period with no mirror plane (a thread that need not
+        be symmetric): the same construction on [0, L], a map of s in [0, 2 pi] (``span``), with a
+        bump at the steepest rising and at the steepest falling point.  On a mirror-symmetric shape
+        it is the half cell's map and its mirror image (test).
         """
+        full = bool(getattr(shape, "full", False))
+        span = 2 * np.pi if full else np.pi
         if isinstance(shape, UniformShape):
             return cls.uniform(shape.L)
         L = float(shape.L)
-        b = L / 2
-        bump = _cluster_bump(shape) if cluster else None
+        # the current interval of the computed reference interval: [0, L/2] on the half cell (the
+        # bead plane stays at z = 0); on a whole period [z0, z0 + L], z0 the current position of
+        # the material at Z = 0 (a thread with no mirror plane moves along the axis)
+        za = float(getattr(shape, "z0", 0.0)) if full else 0.0
+        ell = L if full else L / 2
+        zb = za + ell
+        if not cluster:
+            bump = None
+        else:
+            bump = _cluster_bumps_full(shape) if full else _cluster_bump(shape)
         if end_width is not None:  # nodes gathered at the end Z = L/2 too (a clamped end's layer)
-            end = periodic_bump(L, b, float(end_width), END_BUMP)
+            end = periodic_bump(L, zb, float(end_width), END_BUMP)
             bump = end if bump is None else (lambda z, b1=bump, b2=end: b1(z) + b2(z))
 
         def f(z):
@@ -203,29 +247,30 @@ class AxialMap:
                 mon = mon * (1 + bump(z))
             return np.stack([mon, h * h])
 
-        (cm, ch), _ = chebfun(f, 0.0, b)
-        Sig = MonotoneSeries(C.chebint(cm, lbnd=-1) * (b / 2), 0.0, b)   # sigma(z)
-        Zr = MonotoneSeries(C.chebint(ch, lbnd=-1) * (b / 2), 0.0, b)    # int_0^z h^2
-        sig_half = float(Sig(b))
-        scale = b / float(Zr(b))  # 1 + (volume error of the slender profile)
+        (cm, ch), _ = chebfun(f, za, zb)
+        Sig = MonotoneSeries(C.chebint(cm, lbnd=-1) * (ell / 2), za, zb)   # sigma(z)
+        Zr = MonotoneSeries(C.chebint(ch, lbnd=-1) * (ell / 2), za, zb)    # int_za^z h^2
+        sig_half = float(Sig(zb))
+        scale = ell / float(Zr(zb))  # 1 + (volume error of the slender profile)
 
         def z_of_s(s):
-            return Sig.inverse(sig_half * np.clip(np.asarray(s, dtype=float), 0, np.pi) / np.pi)
+            return Sig.inverse(sig_half * np.clip(np.asarray(s, dtype=float), 0, span) / span)
 
-        (cz,), _ = chebfun(lambda s: np.atleast_2d(scale * Zr(z_of_s(s))), 0.0, np.pi)
+        (cz,), _ = chebfun(lambda s: np.atleast_2d(scale * Zr(z_of_s(s))), 0.0, span)
         # chop the tail below rounding (cheaper evaluation; the values change by < 1e-16 L)
         big = np.nonzero(np.abs(cz) > 1e-17 * np.max(np.abs(cz)))[0]
         cz = cz[: max(int(big[-1]) + 1, 2)].copy()
-        # exact mirror planes: remove the end errors (~1e-14) linearly, Z = c0 T0 + c1 T1 + ...
+        # exact end values (mirror planes, or the period): remove the end errors (~1e-14)
+        # linearly, Z = c0 T0 + c1 T1 + ...
         e0 = C.chebval(-1.0, cz)
-        e1 = C.chebval(1.0, cz) - b
+        e1 = C.chebval(1.0, cz) - ell
         cz[0] -= (e0 + e1) / 2
         cz[1] -= (e1 - e0) / 2
-        return cls(L, cz, slender_z=z_of_s)
+        return cls(L, cz, span=span, slender_z=z_of_s)
 
     # ------------------------------------------------------------------ evaluation
     def Z(self, s):
-        """Reference coordinate of the computational coordinate s in [0, pi]."""
+        """Reference coordinate of the computational coordinate s in [0, span]."""
         return self.series(s)
 
     def dZ(self, s):
@@ -233,8 +278,8 @@ class AxialMap:
         return self.series.derivative(s)
 
     def s_of_Z(self, Z):
-        """Inverse map on the half cell 0 <= Z <= L/2."""
-        return self.series.inverse(np.clip(np.asarray(Z, dtype=float), 0.0, self.L / 2))
+        """Inverse map on 0 <= Z <= L span / (2 pi) (the half cell, or the whole period)."""
+        return self.series.inverse(np.clip(np.asarray(Z, dtype=float), 0.0, self.L * self.span / (2 * np.pi)))
 
     def nodes(self, grid: MirrorGrid):
         r"""(:math:`\mathcal Z(s_k)`, normalised :math:`\mathcal Z'(s_k)`, normalisation factor).

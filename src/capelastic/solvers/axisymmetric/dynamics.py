@@ -167,7 +167,16 @@ class Run:
         a = transfer(c0, np.concatenate([y[d0.sa], zp]), c1, rates=True)[: d1.nu]
         out = np.zeros(d1.n)
         out[d1.su], out[d1.sp], out[d1.sv], out[d1.sa] = x[: d1.nu], x[d1.nu:], v, a
-        return other.project(out)
+        out = other.project(out)
+        if c1.ends == "none":
+            # the total axial momentum of a whole period, exactly: interpolation keeps it only to
+            # the truncation error (measured 8e-11 after a rebuild); a uniform axial velocity
+            # restores it, and leaves g_u v = 0 (J is invariant under an axial translation)
+            unit = np.zeros(d1.n)
+            unit[d1.sv.start + d1.nb: d1.sv.stop] = 1.0  # w -> w + t: momentum per unit speed
+            dP = d0.axial_momentum(y) - d1.axial_momentum(out)
+            out += (dP / d1.axial_momentum(unit)) * unit
+        return out
 
     def project(self, y, tol: float = 1e-13) -> np.ndarray:
         r"""Closest state (kinetic metric M) with :math:`g(u) = 0` and :math:`g_u v = 0`:
@@ -304,11 +313,9 @@ def _map_on(run: Run, y, t, tails):
     fails too, (None, the errors): the caller keeps the current map and raises N -- never a map
     that folds.  The metric is checked on 4097 points, more than any grid the run may use
     (N_max <= 2048)."""
-    if run.ends == "none":
-        return None, ["a full-period cell keeps its uniform map (maps are built for mirror-symmetric threads)"]
     x = run.dyn.x_of(y)
     errors = []
-    s_check = np.linspace(0.0, np.pi, 4097)
+    s_check = np.linspace(0.0, run.cell.grid.span, 4097 if run.ends != "none" else 8193)
     for cluster in (True, False):
         try:
             amap = map_from_state(run.cell, x, cluster=cluster)
@@ -564,9 +571,10 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         True (default): the periodic thread is mirror-symmetric about z = 0 and z = L/2 and half a
         period is computed.  False: the whole period on the full-period Fourier grid
         (:class:`~capelastic.numerics.fourier.PeriodicGrid`), no symmetry assumed (a random start
-        then has random phases; momentum and symmetry are properties, not constructions).  The
-        map stays uniform (maps follow mirror-symmetric threads only); N is raised as the tail
-        demands.  Outputs cover 0 <= z <= L.
+        then has random phases; momentum and symmetry are properties, not constructions: the
+        transfers to a rebuilt grid keep the total axial momentum exactly).  The map is rebuilt on
+        the whole period's surface (bumps at its steepest rising and falling points), wherever the
+        bead forms.  Outputs cover 0 <= z <= L.
     amplitude, mode, seed : float, int or None, int or None
         Initial state at rest, exactly incompressible: :math:`r = R\rho(Z)`,
         :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)`, so
@@ -703,7 +711,9 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
             if kk in extra and float(extra[kk]) != float(v):
                 raise CheckpointError(f"{restart}: checkpoint was written with {kk}={extra[kk]!r}, this run has {v!r}")
         try:
-            run = Run(model, Oh, AxialMap(Lc, a["map"]), nn, NN, ends, basis,
+            # files of earlier versions hold no map_span: their maps were on [0, pi]
+            span = float(extra.get("map_span", np.pi))
+            run = Run(model, Oh, AxialMap(Lc, a["map"], span=span), nn, NN, ends, basis,
                       edges=a["edges"] if nedges is not None else None)
         except ValueError as exc:
             raise CheckpointError(f"{restart}: checkpoint map or element ends are not valid ({exc})") from None
@@ -747,7 +757,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         log.flush()
         _write_checkpoint(ef, _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo),
                           {**settings, "next_snapshot": next_snap, "remaps": json.dumps(remaps),
-                           "steady_rebuilds": steady_rebuilds})
+                           "steady_rebuilds": steady_rebuilds, "map_span": run.cell.map.span})
 
     with log.running():
         while True:
