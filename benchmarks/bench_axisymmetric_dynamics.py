@@ -160,16 +160,23 @@ def paper_domain(quick=False):
     if not quick:
         cases.insert(2, ("capelastic", dict(N=24, space_tol=1e-7)))
     for name, c in cases:
-        t0 = time.perf_counter()
-        try:
-            r = m.evolve(N_max=384, **c, **kw)
-        except ce.CapelasticError as exc:
-            print(f"{name:12s} {str(c):26s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:80]}")
-            continue
-        wall = time.perf_counter() - t0
         label = ", ".join(f"{k}={v:g}" for k, v in c.items() if k != "basis")
+        r, wall = _timed_evolve(m, name, label, N_max=384, **c, **kw)
+        if r is None:
+            continue
         print(f"{name:12s} {label:26s} {wall:8.1f} {abs(r.final_r_max - ref.final_r_max):9.2e} "
               f"{str(tuple(r.stats['final_grid'])):>12s} {len(r.remaps):8d} {r.error_estimate:8.1e}")
+
+
+def _timed_evolve(m, name, label, **kw):
+    """(result, seconds) of ``m.evolve(**kw)``, or (None, seconds) with the failure printed as a row."""
+    t0 = time.perf_counter()
+    try:
+        r = m.evolve(**kw)
+    except ce.CapelasticError as exc:
+        print(f"{name:12s} {label:26s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:80]}")
+        return None, time.perf_counter() - t0
+    return r, time.perf_counter() - t0
 
 
 def whole_period(quick=False):
@@ -192,14 +199,10 @@ def whole_period(quick=False):
     if not quick:
         cases.insert(2, ("uniform map", dict(N=128, space_tol=1.0, wall_time=BASELINE_WALL)))
     for name, c in cases:
-        t0 = time.perf_counter()
         label = ", ".join(f"{k}={v:g}" for k, v in c.items() if k != "wall_time")
-        try:
-            r = m.evolve(N_max=512, **c, **kw)
-        except ce.CapelasticError as exc:
-            print(f"{name:12s} {label:26s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:80]}")
+        r, wall = _timed_evolve(m, name, label, N_max=512, **c, **kw)
+        if r is None:
             continue
-        wall = time.perf_counter() - t0
         err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))
         note = "" if r.status == "steady" else f"  ({r.status}: not steady)"
         print(f"{name:12s} {label:26s} {wall:8.1f} {err:9.2e} {r.stats['accepted']:6d} "
