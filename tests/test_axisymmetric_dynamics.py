@@ -702,25 +702,37 @@ def test_constraint_rows_and_their_jacobian_alone_equal_those_of_the_full_residu
     np.testing.assert_allclose(G, Jf[run.dyn.nu:, :run.dyn.nu], rtol=0, atol=1e-13 * np.max(np.abs(G)))
 
 
-def test_whole_period_map_of_a_symmetric_surface_is_the_half_cell_map_and_its_mirror(nh10):
-    # the map rebuilt on a whole period (no mirror plane assumed) is, on a mirror-symmetric
-    # surface, the half cell's map on [0, pi] and its mirror image on [pi, 2 pi]
-    from capelastic.models.axisymmetric_fields import map_from_state
+def test_whole_period_map_puts_its_nodes_where_it_means_to(nh10):
+    # the map rebuilt on a whole period (no mirror plane) equidistributes the monitor along the
+    # *current* surface: the surface material at its new nodes lies at the current positions the
+    # equidistribution chose (exact, not slender kinematics: a non-symmetric state's sections
+    # shear, and dZ = h^2 dz put the nodes up to ~1 h0 off); on a mirror-symmetric surface the map
+    # is mirror-symmetric
+    from capelastic.models.axisymmetric_fields import SurfaceShape, map_from_state
     from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state, _perturbation
 
     L, N = 24.8437627692, 32
-    half = Run(nh10, 1.0, AxialMap.uniform(L), 8, N, "mirror", None)
     full = Run(nh10, 1.0, AxialMap.uniform(L), 8, N, "none", None)
-    yh = _initial_state(half, *_perturbation(N, 0.3, 1, None)[:2])
-    yf = _initial_state(full, *_perturbation(N, 0.3, 1, None, full=True)[:2])
-    mh = map_from_state(half.cell, half.dyn.x_of(yh))
-    mf = map_from_state(full.cell, full.dyn.x_of(yf))
-    assert (mh.span, mf.span) == (np.pi, 2 * np.pi)
-    s = np.linspace(0.0, np.pi, 1001)
-    dz = mh.dZ(s)
+    y = _initial_state(full, *_perturbation(N, 0.3, None, 7, full=True))
+    x = full.dyn.x_of(y).copy()
+    # shear the sections (z depends on R, as when a bead moves along the axis): the surface's
+    # Z(z) is then no longer int h^2 dz
+    cell = full.cell
+    w = cell.unpack(x)["w"]
+    w += 0.5 * (cell.radial.t_z - 0.5)[:, None] * np.sin(cell.grid.s + 0.3)[None, :]
+    mf = map_from_state(full.cell, x)
+    assert mf.span == 2 * np.pi
+    s = np.linspace(0.0, 2 * np.pi, 257)
+    dz = mf.dZ(s)
     assert np.max(dz) / np.min(dz) > 1.2  # a graded map, not the uniform one
-    assert np.max(np.abs(mf.Z(s) - mh.Z(s))) < 1e-12 * L
-    assert np.max(np.abs(mf.Z(2 * np.pi - s) - (L - mf.Z(s)))) < 1e-12 * L
+    shape = SurfaceShape(full.cell, x)
+    z_now = shape._z(full.cell.s_of_Z(mf.Z(s)))  # current z of the surface material at the nodes
+    assert np.max(np.abs(z_now - mf.slender_z(s))) < 1e-10 * L
+    sym = Run(nh10, 1.0, AxialMap.uniform(L), 8, N, "none", None)
+    ys = _initial_state(sym, *_perturbation(N, 0.3, 1, None, full=True)[:2])
+    ms = map_from_state(sym.cell, sym.dyn.x_of(ys))
+    h = np.linspace(0.0, np.pi, 1001)
+    assert np.max(np.abs(ms.Z(2 * np.pi - h) - (L - ms.Z(h)))) < 1e-12 * L
     with pytest.raises(ValueError, match="whole period"):
         AxisymmetricCell(nh10, mf, 6, 16)  # a whole period's map on a half cell
     with pytest.raises(ValueError, match="span"):

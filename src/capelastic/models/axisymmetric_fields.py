@@ -336,6 +336,13 @@ class SurfaceShape:
             last = big
         return s
 
+    def reference_Z(self, z):
+        r"""Reference coordinate :math:`Z` of the surface material at current ``z`` (a whole period:
+        z in [z0, z0 + L] -> Z in [0, L]); the exact relation that
+        :meth:`~capelastic.models.axisymmetric_grid.AxialMap.from_shape` uses there instead of
+        slender kinematics."""
+        return self.cell.Z_of_s(self.s_of_z(z))
+
     def __call__(self, z):
         z = np.asarray(z, dtype=float)
         zm = np.mod(z, self.L)

@@ -121,19 +121,23 @@ def _cluster_bump(shape, A: float = 10.0):
     return periodic_bump(L, float(zz[j]), float((h.max() - h.min()) / abs(hp[j])), A)
 
 
-def _cluster_bumps_full(shape, A: float = 10.0):
+def _cluster_bumps_full(shape, A: float = 10.0, floor: float = 0.5):
     r"""The monitor's bumps on a whole period with no mirror plane: one single (not mirrored)
-    periodic Lorentzian at the steepest rising and one at the steepest falling point of ``shape``,
-    each of the width of :func:`_cluster_bump`; None for a flat shape.  On a mirror-symmetric shape
-    the two are the mirror pair of the half cell's bump."""
+    periodic Lorentzian at every steep flank of ``shape`` -- each local extremum of h' whose
+    magnitude is at least ``floor`` times the largest (the two necks of every bead) -- each of the
+    width of :func:`_cluster_bump` at its own slope; None for a flat shape.  On a
+    mirror-symmetric shape with one bead these are the mirror pair of the half cell's bump."""
     L = shape.L
     zz = np.linspace(0, L, 16001)[:-1]
     h, hp, _ = shape(zz)
-    up, down = int(np.argmax(hp)), int(np.argmin(hp))
-    if max(abs(hp[up]), abs(hp[down])) < 1e-12:
+    big = float(np.max(np.abs(hp)))
+    if big < 1e-12:
         return None
+    prev, nxt = np.roll(hp, 1), np.roll(hp, -1)
+    peaks = np.nonzero(((hp >= prev) & (hp > nxt) & (hp >= floor * big)) |
+                       ((hp <= prev) & (hp < nxt) & (hp <= -floor * big)))[0]
     dh = float(h.max() - h.min())
-    parts = [single_periodic_bump(L, float(zz[j]), dh / abs(hp[j]), A) for j in (up, down) if abs(hp[j]) >= 1e-12]
+    parts = [single_periodic_bump(L, float(zz[j]), dh / abs(hp[j]), A) for j in peaks]
     return lambda z: sum(p(z) for p in parts)
 
 
@@ -218,7 +222,7 @@ class AxialMap:
 
         A shape with ``full = True`` is a whole period with no mirror plane (a thread that need not
         be symmetric): the same construction on [0, L], a map of s in [0, 2 pi] (``span``), with a
-        bump at the steepest rising and at the steepest falling point.  On a mirror-symmetric shape
+        bump at every steep flank (both necks of every bead, :func:`_cluster_bumps_full`).  On a mirror-symmetric shape
         it is the half cell's map and its mirror image (test).
         """
         full = bool(getattr(shape, "full", False))
@@ -256,7 +260,14 @@ class AxialMap:
         def z_of_s(s):
             return Sig.inverse(sig_half * np.clip(np.asarray(s, dtype=float), 0, span) / span)
 
-        (cz,), _ = chebfun(lambda s: np.atleast_2d(scale * Zr(z_of_s(s))), 0.0, span)
+        # the reference coordinate of the surface material at current z: exact where the shape
+        # knows it (a state's surface on a whole period), else slender kinematics dZ = h^2 dz.  On
+        # a whole period the material sections shear as a bead moves along the axis (measured:
+        # the surface's Z(z) 1.0 off int h^2 dz at alpha = 50, L = 16.8), and slender kinematics
+        # put the neck's nodes where the neck is not
+        exact = getattr(shape, "reference_Z", None) if full else None
+        Zof = exact if exact is not None else (lambda z: scale * Zr(z))
+        (cz,), _ = chebfun(lambda s: np.atleast_2d(Zof(z_of_s(s))), 0.0, span)
         # chop the tail below rounding (cheaper evaluation; the values change by < 1e-16 L)
         big = np.nonzero(np.abs(cz) > 1e-17 * np.max(np.abs(cz)))[0]
         cz = cz[: max(int(big[-1]) + 1, 2)].copy()

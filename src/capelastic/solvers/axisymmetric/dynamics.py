@@ -573,8 +573,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         (:class:`~capelastic.numerics.fourier.PeriodicGrid`), no symmetry assumed (a random start
         then has random phases; momentum and symmetry are properties, not constructions: the
         transfers to a rebuilt grid keep the total axial momentum exactly).  The map is rebuilt on
-        the whole period's surface (bumps at its steepest rising and falling points), wherever the
-        bead forms.  Outputs cover 0 <= z <= L.
+        the whole period's surface (a bump at every steep flank; the surface's own Z(z), not slender
+        kinematics), wherever the bead forms.  Outputs cover 0 <= z <= L.
     amplitude, mode, seed : float, int or None, int or None
         Initial state at rest, exactly incompressible: :math:`r = R\rho(Z)`,
         :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)`, so
