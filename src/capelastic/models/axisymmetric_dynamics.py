@@ -401,7 +401,7 @@ class AxisymmetricDynamics:
         r"""(min, max) of the current surface radius, located, not sampled: the extreme samples of
         4N + 1 points, then Newton on :math:`\partial_s b = 0` of the surface's spectral interpolant
         within one sample spacing of them.  A sampled value alone is off by
-        :math:`	frac12|h''|\,\delta z^2` wherever the extremum lies between samples (measured: 2.3e-4
+        :math:`\tfrac12|h''|\,\delta z^2` wherever the extremum lies between samples (measured: 2.3e-4
         on a full period at N = 32, where a bead sits anywhere; on a half cell the extrema lie on the
         mirror planes, which are samples).  The located value is kept only where it is more extreme
         than the sample (never worse)."""

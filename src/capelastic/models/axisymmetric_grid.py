@@ -221,9 +221,11 @@ class AxialMap:
         a Chebyshev series in s (its end values corrected to be exact).
 
         A shape with ``full = True`` is a whole period with no mirror plane (a thread that need not
-        be symmetric): the same construction on [0, L], a map of s in [0, 2 pi] (``span``), with a
-        bump at every steep flank (both necks of every bead, :func:`_cluster_bumps_full`).  On a mirror-symmetric shape
-        it is the half cell's map and its mirror image (test).
+        be symmetric): the same construction on its current period [z0, z0 + L] (attribute
+        ``z0``), a map of s in [0, 2 pi] (``span``), with a bump at every steep flank (both necks of
+        every bead, :func:`_cluster_bumps_full`); where the shape has ``reference_Z(z)`` (a state's
+        surface) the nodes' reference coordinates are read from it instead of slender kinematics.
+        On a mirror-symmetric shape the map is mirror-symmetric (test).
         """
         full = bool(getattr(shape, "full", False))
         span = 2 * np.pi if full else np.pi

@@ -311,8 +311,8 @@ def _map_on(run: Run, y, t, tails):
     whose Chebyshev series is not increasing (measured: alpha = 50, n = 8, space_tol = 1e-3 at
     t ~ 2e3); the bump's steep flanks are then dropped (the plain monitor is smoother), and if that
     fails too, (None, the errors): the caller keeps the current map and raises N -- never a map
-    that folds.  The metric is checked on 4097 points, more than any grid the run may use
-    (N_max <= 2048)."""
+    that folds.  The metric is checked on 4097 points of the half cell (8193 of a whole period),
+    more than any grid the run may use (N_max <= 2048)."""
     x = run.dyn.x_of(y)
     errors = []
     s_check = np.linspace(0.0, run.cell.grid.span, 4097 if run.ends != "none" else 8193)
