@@ -144,11 +144,17 @@ def kinematics(b, bt, bs, zt, zs, t, Zp, order: int = 2):
     return F, dF, d2F
 
 
+def jacobian_value(b, bt, bs, zt, zs, t, Zp):
+    r""":math:`J = 2(q_t z_s - t\,b_s z_t)/\mathcal Z'`, :math:`q_t = b + t\,b_t` (alone: the
+    constraint rows need no derivatives)."""
+    return 2 * ((b + t * bt) * zs - t * bs * zt) * (1.0 / Zp)
+
+
 def jacobian_det(b, bt, bs, zt, zs, t, Zp):
-    r""":math:`J = 2(q_t z_s - t\,b_s z_t)/\mathcal Z'` and its first derivatives (5, ...)."""
+    r""":math:`J` (:func:`jacobian_value`) and its first derivatives (5, ...)."""
     iZ = 1.0 / Zp
     qt = b + t * bt
-    J = 2 * (qt * zs - t * bs * zt) * iZ
+    J = jacobian_value(b, bt, bs, zt, zs, t, Zp)
     dJ = np.stack(np.broadcast_arrays(2 * zs * iZ, 2 * t * zs * iZ, -2 * t * zt * iZ, -2 * t * bs * iZ, 2 * qt * iZ))
     return J, dJ
 
@@ -418,7 +424,7 @@ class AxisymmetricCell:
             res["E_p"] = float(-np.sum(cp * p * (J - 1)))
         else:
             gp = {v: -cp * p * dJ[i] for i, v in enumerate(PRIMS)}
-            res["p"] = {"g": gp, "gp_raw": (self.Ap.T @ (cp * (J - 1)) @ self.Cp) / self.p_row_weight}
+            res["p"] = {"g": gp, "gp_raw": self._constraint_of(J)}
             if order >= 2:
                 iZ = 1.0 / self.dZk
                 Hp = {("b", "zs"): -cp * p * 2 * iZ, ("bt", "zs"): -cp * p * 2 * tp * iZ,
@@ -490,13 +496,13 @@ class AxisymmetricCell:
         projections onto J = 1 after every step and every transfer evaluate these rows several
         times; the full residual there spent four fifths of its time on the elastic and capillary
         rows."""
-        fl = self.unpack(x)
-        up = self.primitives(fl, "p")
-        tp = self.t_pts["p"][:, None]
-        qt = up["b"] + tp * up["bt"]
-        J = 2 * (qt * up["zs"] - tp * up["bs"] * up["zt"]) * (1.0 / self.dZk)  # as jacobian_det
-        g = (self.Ap.T @ (self.weights["p"] * (J - 1)) @ self.Cp) / self.p_row_weight
-        return np.asarray(g, float).ravel()
+        up = self.primitives(self.unpack(x), "p")
+        J = jacobian_value(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], self.t_pts["p"][:, None], self.dZk)
+        return np.asarray(self._constraint_of(J), float).ravel()
+
+    def _constraint_of(self, J):
+        """The constraint rows (a weighted mean of J - 1 per pressure mode) of J at the pressure points."""
+        return (self.Ap.T @ (self.weights["p"] * (J - 1)) @ self.Cp) / self.p_row_weight
 
     def residual_and_jacobian(self, x):
         """Residual and its exact Jacobian (dense on the global bases, whose s-derivative couples all
