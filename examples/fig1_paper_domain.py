@@ -9,7 +9,7 @@ along the axis (sparse matrices, graded at the clamp, halved locally wherever th
 
 Plotted like the paper: the profiles mirrored about the axis (z from -L to L), stacked by alpha;
 and the phase map of the slender model (Fig. 3) with the final thread radii and bead radii of these
-runs as green squares ("full dynamics").
+runs as green squares ("full dynamics"; open: a run that did not reach its end).
 
 "Stationary": the runs stop at t = 500 (or earlier if the largest generalised velocity and
 acceleration fall below 1e-6).  On L = 100 the pattern forms by t ~ 100-150 (alpha = 50: the
@@ -86,7 +86,8 @@ def main(out=None, quick=False, alphas=None, wall_time=None) -> dict:
         print(f"alpha = {a:g}: {r.status} at t = {r.t[-1]:.5g}, thread r_min = {r.final_r_min:.5f}, "
               f"bead r_max = {r.final_r_max:.5f}; grid {tuple(st.get('final_grid', ()))}, {st.get('unknowns')} "
               f"unknowns, {st.get('accepted')} steps, {len(r.remaps)} refinements, error estimate "
-              f"{r.error_estimate:.1e} (tolerance {r.tolerance:.0e}), volume drift "
+              f"{r.error_estimate:.1e} (tolerance {r.tolerance:.0e}), |J - 1| between the collocation points "
+              f"{format(st['J_defect']['max'], '.1e') if 'J_defect' in st else 'not recorded'}, volume drift "
               f"{np.abs(r.volume - 2 * r.params['length']).max():.1e}; {path}")
     # ----------------------------------------------------------------------- Plot
     import matplotlib
@@ -117,9 +118,16 @@ def main(out=None, quick=False, alphas=None, wall_time=None) -> dict:
                    n_jobs=1)
     ax = fig.add_subplot(gs[len(alphas):, 0])
     pm.plot(ax=ax)
-    fa = list(runs)
-    ax.plot(fa + fa, [runs[a].final_r_min for a in fa] + [runs[a].final_r_max for a in fa], "s", color="tab:green",
-            mec="k", ms=7, label=f"full dynamics, L = {runs[fa[0]].params['length']:g}")
+    # a run that did not reach its end (alpha = 500: the step size collapsed at t = 379, see
+    # docs/examples.md) is drawn open: its radii are not those of a stationary, resolved pattern
+    done = [a for a in runs if runs[a].status in ("steady", "t_end")]
+    late = [a for a in runs if a not in done]
+    L_run = runs[next(iter(runs))].params["length"]
+    for group, style, label in ((done, dict(mfc="tab:green"), f"full dynamics, L = {L_run:g}"),
+                                (late, dict(mfc="none"), "full dynamics, not finished")):
+        if group:
+            ax.plot(group + group, [runs[a].final_r_min for a in group] + [runs[a].final_r_max for a in group], "s",
+                    mec="k", ms=7, label=label, **style)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     amp = (QUICK if quick else RUN)["amplitude"]
     fig.suptitle(f"full axisymmetric dynamics on the paper's domain (Oh = {OH:g}, random {100 * amp:g} % start)",

@@ -293,6 +293,31 @@ def test_a_step_that_cannot_converge_is_an_error_naming_the_tails(nh10):
                                                   r".* at n=6, which is not adapted") as exc:
         nh10.evolve(Oh=1.0, length=16.0, n=6, N=16, amplitude=0.5, mode=1, dt=50.0, t_end=400.0, steady_tol=0.0)
     assert exc.value.diagnostics["grid"][0] == 6 and set(exc.value.diagnostics["tails"]) == {"axial", "radial"}
+    jd = exc.value.diagnostics["J_defect"]
+    assert "|J - 1| between the collocation points" in str(exc.value) and 0 < jd["max"] and 0 < jd["R"] < 1
+
+
+def test_incompressibility_defect_converges_spectrally_in_n(nh10):
+    """|J - 1| at the elastic points (between the pressure points, where J = 1 is imposed) is the
+    discretisation error of incompressibility: rounding on the cylinder, and on the periodic
+    equilibrium (alpha = 10, one fastest wavelength, N = 64 fixed) it falls by more than 10x per two
+    radial nodes, to below 1e-6 at n = 8.  The final state of a run reports it."""
+    from capelastic.models.axisymmetric_fields import incompressibility_defect
+
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(20.0), 6, 20)
+    assert incompressibility_defect(cell, cell.uniform_state())["max"] < 1e-13
+    L = 24.843762769215
+    d = []
+    for n in (4, 6, 8):
+        st = nh10.periodic_state(L, n=n, N=64, tol=1.0, max_refinements=0)
+        assert st.cell.radial.n == n and st.cell.grid.N == 64
+        jd = incompressibility_defect(st.cell, st.unknowns)
+        assert 0 < jd["R"] < 1 and 0 <= jd["Z"] <= L / 2
+        d.append(jd["max"])
+    assert d[0] > 10 * d[1] > 100 * d[2] and d[2] < 1e-6, d
+    r = nh10.evolve(Oh=1.0, length=16.0, n=6, N=16, amplitude=0.01, mode=1, t_end=1.0)
+    jd = r.stats["J_defect"]
+    assert set(jd) == {"max", "R", "Z"} and 0 < jd["max"] < 1e-6 and 0 <= jd["Z"] <= 8.0
 
 
 def test_grid_names_of_the_issue_are_the_same_parameters(nh10):

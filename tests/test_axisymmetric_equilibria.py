@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 import capelastic as ce
 from capelastic.materials import axisymmetric_gradient, material_from_dict, stresses
 from capelastic.models.axisymmetric_cell import AxisymmetricCell, kinematics
-from capelastic.models.axisymmetric_fields import diagnostics
+from capelastic.models.axisymmetric_fields import diagnostics, transfer
 from capelastic.models.axisymmetric_grid import AxialMap
 from capelastic.numerics.polynomials import chebfun
 from capelastic.numerics.pseudo_transient import solve
@@ -162,6 +162,103 @@ def test_the_cylinder_is_an_exact_discrete_equilibrium(energy):
     assert abs(d["Tbar"] - float(slender.uniform_tension(1.0))) < 1e-13 and d["Tbar_spread"] < 1e-13
     assert abs(d["Kbar"] - float(slender.uniform_pressure(1.0))) < 1e-13 and d["Kbar_spread"] < 1e-13
     assert abs(d["volume_error"]) < 1e-12
+
+
+def smooth_tilt(cell, amp=0.3):
+    r"""A smooth tilt :math:`\delta = a (1 - t) \sin 2s` at the nodes of w (zero on the surface)."""
+    g = cell.grid
+    return amp * (1 - cell.radial.t_z)[:, None] * np.sin(2 * g.s[g.odd_nodes])[None, :]
+
+
+def tilted(cell, amp=0.3):
+    return AxisymmetricCell(cell.model, cell.map, cell.radial.n, cell.grid.N, tilt=smooth_tilt(cell, amp))
+
+
+def test_tilted_map_residual_and_jacobian_are_the_derivatives_of_the_discrete_energy():
+    """A map of the (R, Z) plane, Z = Z(s) + delta(t, s): the residual is still the gradient of the
+    discrete energy and the Jacobian its Hessian (the chain rule of b_t - tau b_s, z_t - tau z_s
+    and the per-point metric), and the cylinder is still an exact equilibrium with the same
+    energy (the map is a coordinate choice)."""
+    plain = small_cell(ce.NeoHookean())
+    cell = tilted(plain)
+    assert np.ptp(cell.tau["e"]) > 0.1 and cell.metric["e"].shape == (cell.radial.n, len(cell.grid.s))
+    x0 = cell.uniform_state()
+    assert np.max(np.abs(cell.residual(x0))) < 1e-12
+    assert abs(cell.energy(x0) - plain.energy(plain.uniform_state())) < 1e-12 * abs(cell.energy(x0))
+    x = x0 + 1e-2 * np.random.default_rng(5).standard_normal(cell.n_dof)
+    R, J = cell.residual_and_jacobian(x)
+    h = 1e-6
+    ndisp = cell.field_slices()["p"].start
+    Jfd = np.empty_like(J)
+    grad_err = 0.0
+    for i in range(cell.n_dof):
+        e = np.zeros(cell.n_dof)
+        e[i] = h
+        Jfd[:, i] = (cell.residual(x + e) - cell.residual(x - e)) / (2 * h)
+        if i < ndisp:
+            grad_err = max(grad_err, abs((cell.energy(x + e) - cell.energy(x - e)) / (2 * h) - R[i]))
+    assert np.max(np.abs(J - Jfd)) < 1e-6 * np.max(np.abs(J))
+    assert grad_err < 1e-6
+    assert np.max(np.abs(cell.constraint_jacobian(x) - J[ndisp:, :ndisp])) < 1e-12 * np.max(np.abs(J))
+
+
+def test_tilted_map_gives_the_same_equilibrium():
+    """The periodic equilibrium (alpha = 10, one fastest wavelength, n = 8, N = 48) transferred to
+    a tilted map of the same cell and solved there again: the same energy and radii to the
+    discretisation error, and the volume L/2 of the half cell exactly (the constraint is
+    map-independent)."""
+    from capelastic.models.axisymmetric_fields import FieldEvaluator
+
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    L = 24.843762769215
+    st = m.periodic_state(L, n=8, N=48, tol=1.0, max_refinements=0)
+    c0, g = st.cell, st.cell.grid
+    # half the tilt that puts the s-lines on the lines of constant current z (the experiment of
+    # docs/axisymmetric-dynamics.md): nodes of w at the current z of the surface node
+    zeta = FieldEvaluator(c0, st.unknowns, t=[1.0]).primitives(g.s[g.odd_nodes][None, :])["z"][0]
+    s_line = FieldEvaluator(c0, st.unknowns, t=c0.radial.t_z).solve_z(zeta)
+    d = 0.5 * (c0.Z_of_s(s_line) - c0.Zk[g.odd_nodes][None, :])
+    d[-1] = 0.0
+    assert np.max(np.abs(d)) > 0.1
+    cell = AxisymmetricCell(m, c0.map, 8, 48, tilt=d)
+    x0 = transfer(st.cell, st.unknowns, cell)
+    x, info = solve(cell, x0, relaxation_time=1.0 / cell.coef)
+    assert info["merit"] < 1e-8
+    b = FieldEvaluator(cell, x, t=[1.0]).ev_cos("b", np.array([[0.0, np.pi]]))[0]  # bead centre, neck
+    r_max, r_min = np.sqrt(2 * b)
+    assert abs(r_min - st.r_min) < 1e-11 and abs(r_max - st.r_max) < 1e-11
+    E, E0 = cell.energy(x), st.cell.energy(st.unknowns)
+    assert abs(E - E0) < 1e-9 * abs(E0)
+    assert abs(E - E0) > 0  # a different discretisation, not the same numbers
+    # the volume of the half cell: 2 int q z_s ds on the surface, the same expression for any map
+    fs = cell.primitives(cell.unpack(x), "s")
+    assert abs(np.sum(cell.weights["s"] * 2 * fs["b"] * fs["zs"]) - L / 2) < 1e-12 * L
+
+
+def test_a_tilted_cell_is_refused_where_it_is_not_supported():
+    from capelastic.models.axisymmetric_dynamics import AxisymmetricDynamics
+    from capelastic.models.axisymmetric_fields import FieldEvaluator
+
+    plain = small_cell(ce.NeoHookean())
+    cell = tilted(plain)
+    x = cell.uniform_state()
+    with pytest.raises(ValueError, match="statics only"):
+        AxisymmetricDynamics(cell, 1.0)
+    with pytest.raises(ValueError, match="from a tilted cell"):
+        transfer(cell, x, plain)
+    with pytest.raises(ValueError, match="surface"):
+        FieldEvaluator(cell, x, t=[0.5])
+    FieldEvaluator(cell, x, t=[1.0])  # the surface is untilted
+    d = smooth_tilt(plain)
+    with pytest.raises(ValueError, match="shape"):
+        AxisymmetricCell(plain.model, plain.map, 5, 8, tilt=d[:, :-1])
+    d[-1] = 0.1
+    with pytest.raises(ValueError, match="surface row"):
+        AxisymmetricCell(plain.model, plain.map, 5, 8, tilt=d)
+    with pytest.raises(ValueError, match="folds"):
+        AxisymmetricCell(plain.model, plain.map, 5, 8, tilt=smooth_tilt(plain, amp=40.0))
+    with pytest.raises(ValueError, match="global axial bases"):
+        AxisymmetricCell(plain.model, plain.map, 5, 16, basis="elements", tilt=np.zeros((5, 15)))
 
 
 def test_below_the_marginal_wavelength_a_perturbed_cylinder_relaxes_back():
@@ -417,7 +514,9 @@ def _property(alpha, frac, kind, p):
     Lm = 2 * math.pi / cutoff(m)
     L = Lm + frac * (4 * L_star(alpha) - Lm)
     try:
-        s = m.periodic_state(L, tol=1e-8, map_tol=1e-8)
+        # 1e-8 over the whole range needs a third refinement at some points (measured: Mooney-Rivlin
+        # ratio 0.98 at alpha = 135, L = 30 ends at 1.03e-8 after two, 2.9e-10 at (18, 192) after three)
+        s = m.periodic_state(L, tol=1e-8, map_tol=1e-8, max_refinements=3)
     except ce.NoSolutionError:
         # between the full and the slender marginal wavelengths the slender guess does not exist
         assert L < 1.05 * Lm

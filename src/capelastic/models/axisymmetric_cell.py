@@ -227,6 +227,14 @@ class AxisymmetricCell:
     edges : array_like, optional
         Element ends in s of a locally refined element grid (``basis="elements"``; K + 1 values
         with N = 8 K).
+    tilt : array_like, optional
+        A map of the (R, Z) plane instead of Z alone: nodal values, of the shape of ``w``, of
+        :math:`\delta(t, s)` in :math:`Z = \mathcal Z(s) + \delta(t, s)`, zero on the surface row
+        (t = 1), in the space of ``w`` (so the s-lines of the grid may follow a front that crosses
+        the radius obliquely).  ``w`` is then :math:`z - \mathcal Z - \delta`, and the metric
+        :math:`Z_s` and the slope :math:`\tau = Z_t / Z_s` vary per point (see :meth:`metric`).
+        Statics only: the field evaluations (sections, T and K, transfers) and the dynamics
+        assume an untilted map and refuse a tilted cell.
 
     Notes
     -----
@@ -238,7 +246,7 @@ class AxisymmetricCell:
     """
 
     def __init__(self, model, amap: AxialMap, n: int, N: int, p_cut: int = 2, ends: str = "mirror",
-                 basis: str | None = None, edges=None):
+                 basis: str | None = None, edges=None, tilt=None):
         import math
 
         from ..numerics.lobatto import LobattoGrid
@@ -299,9 +307,10 @@ class AxisymmetricCell:
         self._fixed = {}
         if g.clamped is not None:
             self._fixed = {"b": 0.5 * g.clamped[0], "bs": 0.5 * g.clamped[1]}
+        self._set_tilt(tilt)
         ws = g.weights[None, :]
-        self.weights = {"e": (rb.w_e / 2)[:, None] * ws * self.dZk, "p": (rb.w_p / 2)[:, None] * ws * self.dZk,
-                        "s": ws}
+        self.weights = {"e": (rb.w_e / 2)[:, None] * ws * self.metric["e"],
+                        "p": (rb.w_p / 2)[:, None] * ws * self.metric["p"], "s": ws}
         self.Ap = rb.ops[("p", "p")][0]
         # positive row weights of the constraint (the volume weight of each radial pressure
         # function, the same for every axial mode): the rows then read ~ (a mode of) J - 1
@@ -314,6 +323,57 @@ class AxisymmetricCell:
     def __repr__(self):
         return (f"AxisymmetricCell(L={self.L:.10g}, alpha={self.alpha:g}, n={self.radial.n}, N={self.grid.N}, "
                 f"p_cut={self.p_cut}, ends={self.ends!r}, basis={self.basis!r})")
+
+    def _set_tilt(self, tilt):
+        r"""The metric :math:`Z_s` and slope :math:`\tau = Z_t/Z_s` of the map at the point sets
+        (``self.metric``, ``self.tau``; per axial point, and tau None, without a tilt), and the
+        tilt's share of the primitives ``zt`` and ``zs``."""
+        self.tilt = None
+        self.metric = {k: self.dZk for k in ("e", "p", "s")}
+        self.tau = {k: None for k in ("e", "p", "s")}
+        self._tilt_prims = {}
+        if tilt is None:
+            return
+        if self.sparse:
+            raise ValueError("tilt: the global axial bases only (fourier, lobatto), not basis='elements'")
+        d = np.array(tilt, dtype=float)
+        if d.shape != self.shapes["w"] or not np.all(np.isfinite(d)):
+            raise ValueError(f"tilt: finite nodal values of shape {self.shapes['w']} (those of w), got shape {d.shape}")
+        if np.max(np.abs(d[-1])) > 1e-12 * self.L:
+            raise ValueError(f"tilt: the surface row (t = 1) must be zero, it reaches {np.max(np.abs(d[-1])):.3g}")
+        d[-1] = 0.0
+        for k in ("e", "p", "s"):
+            dt_ = self._rad("w", k, 1) @ d @ self.S["Eo"].T
+            ds_ = self._rad("w", k, 0) @ d @ self.S["Do"].T
+            Zs = self.dZk + ds_
+            if not np.all(Zs > 0):
+                raise ValueError(f"tilt: the map folds (Z_s = {np.min(Zs):.3g} <= 0 at some point): a smaller tilt or "
+                                 "more axial nodes")
+            self.metric[k], self.tau[k] = Zs, dt_ / Zs
+            self._tilt_prims[k] = {"zt": dt_, "zs": ds_}
+        self.tilt = d
+
+    def kinematics_at(self, u: dict, where: str, order: int = 2):
+        r""":func:`kinematics` at the point set ``where`` for the primitives ``u``, through the
+        map's metric; with a tilt, the t-derivatives at fixed Z are :math:`b_t - \tau b_s` and
+        :math:`z_t - \tau z_s`, and the derivatives are returned with respect to the primitives
+        themselves (the chain rule of that linear change)."""
+        t = self.t_pts[where][:, None]
+        tau = self.tau[where]
+        if tau is None:
+            return kinematics(u["b"], u["bt"], u["bs"], u["zt"], u["zs"], t, self.metric[where], order=order)
+        kin = kinematics(u["b"], u["bt"] - tau * u["bs"], u["bs"], u["zt"] - tau * u["zs"], u["zs"], t,
+                         self.metric[where], order=order)
+        if order == 0:
+            return kin
+        F, dF = kin[0], kin[1].copy()
+        dF[:, 2] -= tau * dF[:, 1]
+        dF[:, 4] -= tau * dF[:, 3]
+        if order == 1:
+            return F, dF
+        d2F = dict(kin[2])
+        d2F[(0, 0, 2)] = -tau * d2F[(0, 0, 1)]  # the one second derivative that involves b_t
+        return F, dF, d2F
 
     # ------------------------------------------------------------------ the discrete map
     def Z_of_s(self, s):
@@ -379,6 +439,8 @@ class AxisymmetricCell:
         """Primitive values (b, bt, bs, zt, zs) at the point set ``where`` ('e', 'p', 's')."""
         out = self.primitive_rates(fields, where)
         out["zs"] = out["zs"] + self.dZk
+        for k, v in self._tilt_prims.get(where, {}).items():  # the tilt's share of z - Z
+            out[k] = out[k] + v
         for k, v in self._fixed.items():  # the clamped end's b = 1/2 (constant in t)
             out[k] = out[k] + v
         return out
@@ -390,8 +452,7 @@ class AxisymmetricCell:
         res = {}
         # elastic
         u = self.primitives(fl, "e")
-        te = self.t_pts["e"][:, None]
-        kin = kinematics(u["b"], u["bt"], u["bs"], u["zt"], u["zs"], te, self.dZk, order=order)
+        kin = self.kinematics_at(u, "e", order)
         F = kin if order == 0 else kin[0]
         shp = F.shape[1:]
         cw = self.weights["e"]
@@ -416,7 +477,7 @@ class AxisymmetricCell:
         # pressure (Gauss points)
         up = self.primitives(fl, "p")
         tp = self.t_pts["p"][:, None]
-        J, dJ = jacobian_det(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], tp, self.dZk)
+        J, dJ = jacobian_det(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], tp, self.metric["p"])
         cp = self.weights["p"]
         p = self.Ap @ fl["p"] @ self.Cp.T
         res["J"] = J
@@ -426,7 +487,7 @@ class AxisymmetricCell:
             gp = {v: -cp * p * dJ[i] for i, v in enumerate(PRIMS)}
             res["p"] = {"g": gp, "gp_raw": self._constraint_of(J)}
             if order >= 2:
-                iZ = 1.0 / self.dZk
+                iZ = 1.0 / self.metric["p"]
                 Hp = {("b", "zs"): -cp * p * 2 * iZ, ("bt", "zs"): -cp * p * 2 * tp * iZ,
                       ("bs", "zt"): cp * p * 2 * tp * iZ}
                 for (k1, k2) in list(Hp):
@@ -497,7 +558,7 @@ class AxisymmetricCell:
         times; the full residual there spent four fifths of its time on the elastic and capillary
         rows."""
         up = self.primitives(self.unpack(x), "p")
-        J = jacobian_value(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], self.t_pts["p"][:, None], self.dZk)
+        J = jacobian_value(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], self.t_pts["p"][:, None], self.metric["p"])
         return np.asarray(self._constraint_of(J), float).ravel()
 
     def _constraint_of(self, J):
@@ -517,7 +578,7 @@ class AxisymmetricCell:
         derivatives of J at the pressure points only, as in :meth:`_local`)."""
         up = self.primitives(self.unpack(x), "p")
         tp = self.t_pts["p"][:, None]
-        _, dJ = jacobian_det(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], tp, self.dZk)
+        _, dJ = jacobian_det(up["b"], up["bt"], up["bs"], up["zt"], up["zs"], tp, self.metric["p"])
         cp = self.weights["p"]
         Hup = {v: -cp * dJ[i] for i, v in enumerate(PRIMS)}
         return self._assemble({"e": {}, "s": {}, "p": {"Hup": Hup}}, pu_only=True)
@@ -693,7 +754,7 @@ class AxisymmetricCell:
         rb, g = self.radial, self.grid
         Vb = self._rad("b", "e", 0)
         Vz = self._rad("w", "e", 0)
-        sw = g.weights[None, :] * self.dZk
+        sw = g.weights[None, :] * self.metric["e"]  # per axial point, or per point with a tilt
         te = rb.t_e
         # block diagonal in s: the quadrature points are the nodes (those of the unknowns)
         sb, sz = self.at_unknowns(sw, "b"), self.at_unknowns(sw, "w")
@@ -717,7 +778,7 @@ class AxisymmetricCell:
         ``M + l^2 K`` is an :math:`H^1` pseudo-time metric that damps grid-scale updates."""
         te = self.radial.t_e[:, None]
         cw = self.weights["e"]
-        Zs = self.dZk
+        Zs = self.metric["e"]  # with a tilt: the metric of the untilted gradient (any SPD metric will do)
         inv_a2 = np.ones_like(cw) if x is None else 1.0 / (2 * (self._rad("b", "e", 0) @ self.unpack(x)["b"]))
         wb = cw * te * inv_a2
         H = {("bs", "bs"): wb / Zs**2, ("bt", "bt"): wb * 4 * te, ("zs", "zs"): cw / Zs**2, ("zt", "zt"): cw * 4 * te}
@@ -728,7 +789,7 @@ class AxisymmetricCell:
         turn the displacement rows of the residual into force densities."""
         if self._lumped is None:
             rb, g = self.radial, self.grid
-            sw = g.weights[None, :] * self.dZk
+            sw = g.weights[None, :] * self.metric["e"]
             wb = self._rad("b", "e", 0).T @ self.at_unknowns((rb.w_e / 2)[:, None] * sw, "b")
             wz = self._rad("w", "e", 0).T @ self.at_unknowns((rb.w_e / 2)[:, None] * sw, "w")
             self._lumped = self.pack(wb, wz, np.ones(self.shapes["p"]))
@@ -761,7 +822,7 @@ class AxisymmetricCell:
         :math:`|\delta z_s|/z_s` at the nodes (a value near 1 can invert the map)."""
         f, d = self.unpack(x), self.unpack(dx)
         rb = np.max(np.abs(d["b"]) / np.abs(f["b"]))
-        zs = self.dZk + f["w"] @ self.grid.Do.T
+        zs = self.dZk + (f["w"] if self.tilt is None else f["w"] + self.tilt) @ self.grid.Do.T
         dzs = d["w"] @ self.grid.Do.T
         return float(max(rb, np.max(np.abs(dzs) / np.abs(zs))))
 

@@ -97,6 +97,9 @@ class AxisymmetricDynamics:
     """
 
     def __init__(self, cell: AxisymmetricCell, Oh: float):
+        if getattr(cell, "tilt", None) is not None:
+            raise ValueError("a tilted cell (tilt=...) is for statics only: the kinetic and viscous terms here use "
+                             "the metric of an untilted map")
         self.cell = cell
         self.Oh = float(Oh)
         self.alpha = cell.alpha

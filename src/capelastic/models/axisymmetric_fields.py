@@ -36,10 +36,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..numerics.polynomials import lagrange_matrices
-from .axisymmetric_cell import kinematics
+from .axisymmetric_cell import jacobian_value, kinematics
 
 __all__ = ["FieldEvaluator", "diagnostics", "tension", "eshelby", "resolution_tails", "element_tails", "transfer",
-           "map_from_state"]
+           "map_from_state", "incompressibility_defect"]
 
 
 class FieldEvaluator:
@@ -52,6 +52,9 @@ class FieldEvaluator:
         self.cell = cell
         rb, g = cell.radial, cell.grid
         self.t = rb.t_e if t is None else np.atleast_1d(np.asarray(t, dtype=float))
+        if getattr(cell, "tilt", None) is not None and np.any(self.t != 1.0):
+            # off the surface the reference Z of a point depends on t: Z_of_s below would be wrong
+            raise ValueError("FieldEvaluator: a tilted cell is evaluated on its surface (t = 1) only")
         fl = cell.unpack(x)
         Vb, Db = lagrange_matrices(rb.t_b, self.t)
         Vz, Dz = lagrange_matrices(rb.t_z, self.t)
@@ -229,6 +232,36 @@ def resolution_tails(cell, x) -> dict:
     return {"radial": rad, "axial": ax}
 
 
+def incompressibility_defect(cell, x) -> dict:
+    r"""Largest :math:`|J - 1|` at the elastic quadrature points, and where it lies.
+
+    The constraint holds at the Gauss(n - 1) pressure points in t (weakly in s); the elastic
+    points (Gauss(n)) lie between them, so J there departs from 1 by the discretisation error of
+    the displacement *across the radius and along the axis together*: a second indicator beside
+    the spectral tails of :func:`resolution_tails`, with a meaning of its own (a relative volume
+    change) and without their reference to each field's largest coefficient.  It decays spectrally
+    with n on a smooth state (``tests/test_axisymmetric_dynamics.py``).
+
+    Measured on the paper's Fig. 1 runs (n = 8, degree-8 elements): at alpha = 10, 50 and 100 at
+    t = 500, 2e-2, 6e-2 and 8e-2 at the clamped corner (a singular point, where the radial tail
+    is largest too) and at most 8e-3 elsewhere; at alpha = 500, 0.17 at t = 332 and 2.6 at t = 379
+    (where the step size collapsed), both at the neck -- and 3.1 at n = 12, t = 395.  The radial
+    tails of the same states: 5e-4 to 9.5e-4 against 1.1e-3 to 3.3e-3.
+
+    Returns
+    -------
+    dict
+        ``max`` (the largest :math:`|J - 1|`), ``R`` and ``Z`` (the reference point where it lies).
+    """
+    fl = cell.unpack(x)
+    u = cell.primitives(fl, "e")
+    te = cell.t_pts["e"]
+    J = jacobian_value(u["b"], u["bt"], u["bs"], u["zt"], u["zs"], te[:, None], cell.metric["e"])
+    d = np.abs(J - 1.0)
+    i, k = np.unravel_index(int(np.argmax(d)), d.shape)
+    return {"max": float(d[i, k]), "R": float(np.sqrt(te[i])), "Z": float(cell.Zk[k])}
+
+
 #: smallest reference of a field's relative tail, per unit L (w = z - Z is rounding noise on a cylinder)
 _TAIL_FLOOR = {"b": 0.0, "w": 1e-8}
 
@@ -260,17 +293,30 @@ def transfer(cell_from: "AxisymmetricCell", x_from, cell_to: "AxisymmetricCell",
 
     Every unknown of ``cell_to`` sits at a material point :math:`(R_i, \mathcal Z_{to}(s_k))`; its
     value is the spectral interpolant of ``cell_from`` at the same material point.  ``w = z - Z``
-    is a property of the material point, so it transfers unchanged.  ``rates``: x holds rates
+    is a property of the material point, so it transfers unchanged.  A tilted ``cell_to``
+    (``tilt=``) has its nodes at :math:`Z = \mathcal Z(s) + \delta(t, s)`, a point of its own on
+    every radial node; a tilted ``cell_from`` is refused.  ``rates``: x holds rates
     (see :class:`FieldEvaluator`).  Both cells must have the same ends."""
     if cell_from.ends != cell_to.ends:
         raise ValueError(f"transfer between cells with different ends ({cell_from.ends!r}, {cell_to.ends!r})")
+    if getattr(cell_from, "tilt", None) is not None:
+        raise ValueError("transfer: from a tilted cell (its material points are not on the lines Z = const) is not "
+                         "supported; to one, it is")
     rt, gt = cell_to.radial, cell_to.grid
     s_src = cell_from.s_of_Z(cell_to.Zk)
+    tilt = getattr(cell_to, "tilt", None)
     out = {}
     for key, nodes in (("b", rt.t_b), ("w", rt.t_z), ("p", rt.t_p)):
         fe = FieldEvaluator(cell_from, x_from, t=nodes, rates=rates)
-        s = np.tile(s_src, (len(nodes), 1))
-        if key == "w":
+        if tilt is None:
+            s = np.tile(s_src, (len(nodes), 1))
+        else:  # a tilted target: its node (t, s) is the material point Z(s) + delta(t, s)
+            Zm = cell_to.Zk[None, :] + lagrange_matrices(rt.t_z, nodes)[0] @ gt.full_odd(tilt)
+            s = cell_from.s_of_Z(Zm)
+        if key == "w" and tilt is not None:  # w = z - Z at the target's material point
+            ds = 0.0 if rates else cell_from.Z_of_s(s) - Zm
+            out[key] = (fe.ev_sin("w", s) + ds)[:, gt.odd_nodes]
+        elif key == "w":
             out[key] = fe.ev_sin("w", s[:, gt.odd_nodes])
         elif key == "b":
             out[key] = fe.ev_cos(key, s[:, gt.even_nodes])

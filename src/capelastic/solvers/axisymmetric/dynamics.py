@@ -35,7 +35,8 @@ import scipy.sparse as sps
 from ...errors import AdmissibilityError, CheckpointError, ConvergenceError
 from ...models.axisymmetric_cell import AxisymmetricCell, axial_basis
 from ...models.axisymmetric_dynamics import AxisymmetricDynamics
-from ...models.axisymmetric_fields import FieldEvaluator, element_tails, map_from_state, resolution_tails, transfer
+from ...models.axisymmetric_fields import (FieldEvaluator, element_tails, incompressibility_defect, map_from_state,
+                                            resolution_tails, transfer)
 from ...models.axisymmetric_grid import AxialMap
 from ...numerics import bdf2
 from ...numerics.mechanics import ReducedNewton, factorise
@@ -620,6 +621,12 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     Returns
     -------
     AxisymmetricEvolution
+        ``error_estimate`` is the axial tail (what ``space_tol`` controls).  ``stats`` adds the
+        steps, Newton iterations, factorisations, the final grid, ``tails`` (axial and radial, see
+        :func:`~capelastic.models.axisymmetric_fields.resolution_tails`) and ``J_defect``, the
+        largest :math:`|J - 1|` between the collocation points and where it lies
+        (:func:`~capelastic.models.axisymmetric_fields.incompressibility_defect`): n is not adapted,
+        and these two say whether it sufficed.
 
     Raises
     ------
@@ -777,6 +784,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
             if status == -1:
                 d = dyn.diagnostics(yn)
                 tl = run.tails(yn)
+                jd = incompressibility_defect(run.cell, dyn.x_of(yn))
                 # n is not adapted: name the radial tail, the usual suspect when the axial one is
                 # within space_tol (alpha = 500 on L = 100 stalled at n = 8 with a radial tail of 3e-3)
                 what = (f"Newton did not converge with the fixed step dt={dt_fixed:.6g}" if dt_fixed > 0 else
@@ -785,9 +793,10 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                     f"full time stepping failed at t={tinfo[0]:.6g}: {what}; the state may have left the "
                     f"material's domain or the grid is too coarse (axial tail "
                     f"{tl['axial']:.2g} against space_tol={float(space_tol):.2g}; radial tail {tl['radial']:.2g} at "
-                    f"n={run.n}, which is not adapted: if it is large, raise n)",
+                    f"n={run.n}, which is not adapted: if it is large, raise n; |J - 1| between the collocation "
+                    f"points up to {jd['max']:.2g} at R={jd['R']:.3g}, Z={jd['Z']:.6g})",
                     {"t": float(tinfo[0]), "dt": float(tinfo[2]), "steps": int(iinfo[1]), "rejected": int(iinfo[2]),
-                     "r_min": float(d[5]), "grid": [run.n, run.N], "tails": tl})
+                     "r_min": float(d[5]), "grid": [run.n, run.N], "tails": tl, "J_defect": jd})
             if status == 3:
                 log.snapshot(run.snapshot(tinfo[0], yn))
                 next_snap = next_snapshot_time(next_snap, tinfo[0], snapshot_dt)
@@ -817,7 +826,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     est = float(tails["axial"])
     stats = {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
              "factorisations": int(iinfo[4]), "wall_s": time.perf_counter() - t0_wall, "final_grid": [run.n, run.N],
-             "unknowns": int(run.cell.n_dof), "tails": tails}
+             "unknowns": int(run.cell.n_dof), "tails": tails,
+             "J_defect": incompressibility_defect(run.cell, run.dyn.x_of(yn))}
     if ef is not None:
         checkpoint()
         ef.f.attrs["status"] = str(reason)
