@@ -76,7 +76,10 @@ def main(quick=False):
     # rebuilt map, so it does not fall monotonically with space_tol (measured 2026-12-18: N = 32,
     # space_tol 2e-4 ends at N = 72 and 4.6e-6, while N = 40 ends at N = 56 and 6e-8).  Rows near
     # the goal are timed REPEAT times (median): the spread of one run is ~10 % on this machine.
+    # The second row is the goal's row with the former Newton tolerance (1e-3, the default before
+    # 2026-12-18; now 3e-2, see the docstring of evolve): the same settings otherwise.
     cases = [("capelastic", dict(n=6, N=40, space_tol=1e-4, rtol=1e-3), REPEAT),
+             ("capelastic", dict(n=6, N=40, space_tol=1e-4, rtol=1e-3, newton_tol=1e-3), REPEAT),
              ("capelastic", dict(n=6, N=40, space_tol=2e-4, rtol=1e-3), REPEAT),
              ("capelastic", dict(n=6, N=40, space_tol=2e-4, rtol=3e-3), REPEAT),
              ("capelastic", dict(n=6, N=32, space_tol=1e-4, rtol=1e-3), 1),
@@ -101,7 +104,7 @@ def main(quick=False):
             walls.append(wall)
             errs.append(err)
         wall = float(np.median(walls))
-        label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k in ("n", "N", "space_tol", "rtol"))
+        label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k in ("n", "N", "space_tol", "rtol", "newton_tol"))
         if r is None:
             print(f"{name:12s} {label:42s} {wall:8.1f}   failed: {msg}")
             continue

@@ -439,8 +439,10 @@ def test_transient_converges_geometrically_in_N(nh10):
     dt (so the time error is the same in every run), against N = 56.  Spectral: the error falls
     geometrically (measured 2.4e-6, 4.5e-9, 6.4e-11, 1.5e-13 at N = 16, 24, 32, 40: a factor
     70-500 per 8 nodes), and the run's error_estimate (the axial tail) lies above it."""
+    # newton_tol: with a fixed step nothing scales the Newton error to the time error, and the
+    # default's (3e-2 of the error tolerance, ~3e-8 here) would lie above the spatial error of N >= 24
     kw = dict(Oh=1.0, length=14.0, n=6, amplitude=0.3, mode=1, t_end=25.0, dt=0.2, space_tol=1.0,
-              steady_tol=0.0, progress=False)
+              steady_tol=0.0, progress=False, newton_tol=1e-6)
     ref = nh10.evolve(N=56, **kw)
     assert not ref.remaps and ref.final_r_min < 0.75
     Ns = (16, 24, 32, 40)

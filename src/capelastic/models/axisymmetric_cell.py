@@ -232,9 +232,10 @@ class AxisymmetricCell:
         :math:`\delta(t, s)` in :math:`Z = \mathcal Z(s) + \delta(t, s)`, zero on the surface row
         (t = 1), in the space of ``w`` (so the s-lines of the grid may follow a front that crosses
         the radius obliquely).  ``w`` is then :math:`z - \mathcal Z - \delta`, and the metric
-        :math:`Z_s` and the slope :math:`\tau = Z_t / Z_s` vary per point (see :meth:`metric`).
-        Statics only: the field evaluations (sections, T and K, transfers) and the dynamics
-        assume an untilted map and refuse a tilted cell.
+        :math:`Z_s` and the slope :math:`\tau = Z_t / Z_s` vary per point (the attributes
+        ``metric`` and ``tau``, per point set).  Statics only: the field evaluations off the
+        surface, transfers from a tilted cell and the dynamics assume an untilted map and refuse
+        a tilted cell (``benchmarks/bench_tilted_map.py`` measures what a tilt gains).
 
     Notes
     -----

@@ -535,7 +535,7 @@ def _alias(name, value, alias, alias_value, default):
 def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="periodic", basis=None, symmetric=True,
            amplitude=0.01, mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
-           checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=1e-3,
+           checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=3e-2,
            space_tol=1e-6, remap_every=1, N_max=256, progress=None) -> AxisymmetricEvolution:
     r"""Integrate the full axisymmetric equations (``equ1``, ``equ2``, ``eq:numstress``, ``stress_bc``,
     ``kin_bc``) in time for any law.
@@ -599,7 +599,13 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         Time between stored snapshots (default: the initial and the final state only).
     rtol, atol, dt, dt0, newton_tol : float
         BDF2 local error tolerances (on the positions), fixed step (no adaptivity), first step,
-        Newton tolerance in the error-weighted norm.  The constraint rows (hence the volume) do not
+        Newton tolerance in the error-weighted norm (where the local error tolerance is 1): the
+        default 3e-2 keeps the iteration error a few per cent of the local error, inside the range
+        0.01-0.1 of Hairer & Wanner (IV.8; CVODE uses 0.1).  It was 1e-3 before 2026-12-18: measured
+        on the issue's work-precision case, 3e-2 takes 14 % less time (43 instead of 59
+        factorisations), with errors in the same range (``benchmarks/bench_axisymmetric_dynamics.py``).
+        With a fixed ``dt`` nothing scales it to the time error: a convergence study in space at
+        fixed dt needs a small one (``tests/test_axisymmetric_dynamics.py``).  The constraint rows (hence the volume) do not
         depend on it: after each accepted step they are restored to 1e-13 by Newton steps on the
         constraint alone (the controller's ``project``; on spectral elements to 1e-13 or to the
         rows' rounding floor where that is higher, below 1e-7: a stall, not a slow contraction).
