@@ -297,6 +297,34 @@ def test_a_step_that_cannot_converge_is_an_error_naming_the_tails(nh10):
     assert "|J - 1| between the collocation points" in str(exc.value) and 0 < jd["max"] and 0 < jd["R"] < 1
 
 
+@pytest.mark.parametrize("basis", ["fourier", "elements"])
+def test_the_step_projection_restores_J_with_a_stale_matrix(nh10, basis):
+    """After each step the controller restores the constraint rows with the factored Newton matrix;
+    that matrix may be many steps old and contract slowly (with newton_tol 3e-2 on the Fig. 1
+    domain it stopped near 1e-9, and the volume strayed by 2.7e-9).  With a matrix factored at the
+    cylinder and a state far from it, the projection still ends at the rows' rounding floor: the
+    exact projection takes over."""
+    from capelastic.solvers.axisymmetric.dynamics import Run
+
+    ends = "clamp" if basis == "elements" else "mirror"
+    run = Run(nh10, 1.0, AxialMap.uniform(20.0), 6, 32, ends, basis)
+    d = run.dyn
+    rhs, factor, solve, diag, project = run.callbacks()
+    y_cyl = np.zeros(d.n)
+    y_cyl[d.su], y_cyl[d.sp] = np.split(run.cell.uniform_state(), [d.nu])
+    assert factor(y_cyl, np.array([1.0]), None, None) == 1  # a matrix of the cylinder, c = 1
+    y = run.project(d.perturbed_state(0.6, [1.0, 0.4]))
+    rng = np.random.default_rng(2)
+    y[d.su] += 2e-3 * rng.standard_normal(d.nu)  # J off by ~1e-2 far from the cylinder
+    assert np.max(np.abs(d.constraint(y))) > 1e-4
+    assert project(y, y.copy(), None, None) == 1
+    assert np.max(np.abs(d.constraint(y))) < 1e-12
+    # the volume identity then holds: the volume per period (units pi h0^3) is the period's L
+    out = np.zeros(7)
+    diag(y, out, None, None)
+    assert abs(out[0] - 20.0) < 1e-11
+
+
 def test_incompressibility_defect_converges_spectrally_in_n(nh10):
     """|J - 1| at the elastic points (between the pressure points, where J = 1 is imposed) is the
     discretisation error of incompressibility: rounding on the cylinder, and on the periodic

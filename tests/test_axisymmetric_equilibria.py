@@ -128,7 +128,12 @@ def test_jacobian_and_residual_are_the_derivatives_of_the_discrete_energy(mat):
     """Analytic Jacobian = finite differences of the residual, residual = gradient of the discrete
     energy (the discretisation is variational), on a non-uniform map."""
     cell = small_cell(mat)
-    x = cell.uniform_state() + 1e-2 * np.random.default_rng(4).standard_normal(cell.n_dof)
+    assert_variational(cell, cell.uniform_state() + 1e-2 * np.random.default_rng(4).standard_normal(cell.n_dof))
+
+
+def assert_variational(cell, x):
+    """The analytic Jacobian of ``cell`` at x equals central differences of its residual, and the
+    displacement rows of the residual are the gradient of its discrete energy; returns J."""
     R, J = cell.residual_and_jacobian(x)
     h = 1e-6
     Jfd = np.empty_like(J)
@@ -142,6 +147,7 @@ def test_jacobian_and_residual_are_the_derivatives_of_the_discrete_energy(mat):
             grad_err = max(grad_err, abs((cell.energy(x + e) - cell.energy(x - e)) / (2 * h) - R[i]))
     assert np.max(np.abs(J - Jfd)) < 1e-6 * np.max(np.abs(J))
     assert grad_err < 1e-6
+    return J
 
 
 @pytest.mark.parametrize("energy", [ce.NeoHookean(), ce.MooneyRivlin(ratio=0.5), ce.Gent(Jm=10.0), Yeoh(c2=0.05),
@@ -186,19 +192,8 @@ def test_tilted_map_residual_and_jacobian_are_the_derivatives_of_the_discrete_en
     assert np.max(np.abs(cell.residual(x0))) < 1e-12
     assert abs(cell.energy(x0) - plain.energy(plain.uniform_state())) < 1e-12 * abs(cell.energy(x0))
     x = x0 + 1e-2 * np.random.default_rng(5).standard_normal(cell.n_dof)
-    R, J = cell.residual_and_jacobian(x)
-    h = 1e-6
+    J = assert_variational(cell, x)
     ndisp = cell.field_slices()["p"].start
-    Jfd = np.empty_like(J)
-    grad_err = 0.0
-    for i in range(cell.n_dof):
-        e = np.zeros(cell.n_dof)
-        e[i] = h
-        Jfd[:, i] = (cell.residual(x + e) - cell.residual(x - e)) / (2 * h)
-        if i < ndisp:
-            grad_err = max(grad_err, abs((cell.energy(x + e) - cell.energy(x - e)) / (2 * h) - R[i]))
-    assert np.max(np.abs(J - Jfd)) < 1e-6 * np.max(np.abs(J))
-    assert grad_err < 1e-6
     assert np.max(np.abs(cell.constraint_jacobian(x) - J[ndisp:, :ndisp])) < 1e-12 * np.max(np.abs(J))
 
 

@@ -131,15 +131,36 @@ class Run:
             changed = 0
             prev = np.inf
             floor = ROUNDING_FLOOR if self.cell.sparse else 0.0  # the global bases: as before
+            best, best_u = np.inf, y[dyn.su].copy()
             for _ in range(12):  # contracts at the staleness of the factored matrix
                 g = dyn.constraint(y)
                 if g is None:
-                    return changed
+                    break
                 res = float(np.max(np.abs(g)))
-                if res <= CONSTRAINT_TOL or (res <= floor and res > STALL * prev):
+                if res < best:
+                    best, best_u = res, y[dyn.su].copy()
+                # converged; stalled at the floor; or not contracting at all (a matrix factored
+                # far from this state: its Newton steps diverge)
+                if res <= CONSTRAINT_TOL or (res <= floor and res > STALL * prev) or res >= prev:
                     break
                 prev = res
                 y[dyn.su] += self.newton.constraint_correction(g)
+                changed = 1
+            if changed:
+                y[dyn.su] = best_u  # the best state of the iteration (the last one if it contracted)
+            if not np.isfinite(best):
+                return changed  # outside the equations' domain: the controller rejects the step
+            if best > CONSTRAINT_TOL:
+                # the factored matrix contracts too slowly (it may be many steps old), and a stall
+                # of its iteration is not the rows' rounding floor (measured on the Fig. 1 domain
+                # at alpha = 10 with newton_tol 3e-2: stops near 1e-9, volume excursions of 2.7e-9):
+                # the exact projection, whose Newton steps on the constraint converge
+                # quadratically, down to the rows' rounding floor (5.7e-13 there)
+                try:
+                    with np.errstate(divide="raise", over="raise", invalid="raise"):
+                        y[dyn.su] = self.project_positions(y)[dyn.su]
+                except (ConvergenceError, FloatingPointError, ZeroDivisionError, ValueError):
+                    return changed
                 changed = 1
             return changed
 
@@ -181,8 +202,25 @@ class Run:
 
     def project(self, y, tol: float = 1e-13) -> np.ndarray:
         r"""Closest state (kinetic metric M) with :math:`g(u) = 0` and :math:`g_u v = 0`:
-        :math:`\delta u = -M^{-1}G^T(GM^{-1}G^T)^{-1}g` (Newton), then the same for :math:`Gv`.  M is
-        block diagonal in s, so only the Schur complement (pressure-sized) is factored."""
+        :math:`\delta u = -M^{-1}G^T(GM^{-1}G^T)^{-1}g` (Newton, :meth:`project_positions`), then the
+        same for :math:`Gv`.  M is block diagonal in s, so only the Schur complement
+        (pressure-sized) is factored."""
+        d, c = self.dyn, self.cell
+        y = self.project_positions(y, tol)
+        x = d.x_of(y)
+        G = c.constraint_jacobian(x)
+        MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
+        try:
+            y[d.sv] -= MiGt @ _solve(G @ MiGt, G @ y[d.sv])
+        except np.linalg.LinAlgError as exc:
+            raise ConvergenceError(f"projection of the velocity onto g_u v = 0: singular Schur complement ({exc})",
+                                   {"residual": float(np.max(np.abs(c.constraint_rows(x))))}) from None
+        return y
+
+    def project_positions(self, y, tol: float = 1e-13) -> np.ndarray:
+        r"""The positions of :meth:`project` alone: Newton on :math:`g(u) = 0` in the kinetic metric
+        (a copy of y with u moved), to ``tol`` or, on spectral elements, to the rows' rounding
+        floor (below :data:`ROUNDING_FLOOR`)."""
         d, c = self.dyn, self.cell
         y = y.copy()
         g = None
@@ -207,14 +245,6 @@ class Run:
         else:
             raise ConvergenceError(f"projection onto J = 1 (initial state or transfer) did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
-        x = d.x_of(y)
-        G = c.constraint_jacobian(x)
-        MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
-        try:
-            y[d.sv] -= MiGt @ _solve(G @ MiGt, G @ y[d.sv])
-        except np.linalg.LinAlgError as exc:
-            raise ConvergenceError(f"projection of the velocity onto g_u v = 0: singular Schur complement ({exc})",
-                                   {"residual": float(np.max(np.abs(g)))}) from None
         return y
 
     # ------------------------------------------------------------------ output
@@ -605,10 +635,12 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         on the issue's work-precision case, 3e-2 takes 14 % less time (43 instead of 59
         factorisations), with errors in the same range (``benchmarks/bench_axisymmetric_dynamics.py``).
         With a fixed ``dt`` nothing scales it to the time error: a convergence study in space at
-        fixed dt needs a small one (``tests/test_axisymmetric_dynamics.py``).  The constraint rows (hence the volume) do not
-        depend on it: after each accepted step they are restored to 1e-13 by Newton steps on the
-        constraint alone (the controller's ``project``; on spectral elements to 1e-13 or to the
-        rows' rounding floor where that is higher, below 1e-7: a stall, not a slow contraction).
+        fixed dt needs a small one (``tests/test_axisymmetric_dynamics.py``).  The constraint rows
+        (hence the volume) do not depend on it: after each accepted step they are restored to 1e-13
+        by Newton steps on the constraint alone (the controller's ``project``: with the factored
+        matrix, then, if that contracts too slowly, the exact projection in the kinetic metric; on
+        spectral elements to 1e-13 or to the rows' rounding floor where that is higher, below 1e-7:
+        a stall of the exact projection, not a slow contraction).
     space_tol : float
         Largest axial spectral tail of the displacement fields accepted (the spatial error
         indicator, conservative: at the alpha = 50 equilibrium a tail of 1.7e-7 goes with errors
