@@ -632,7 +632,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         Newton tolerance in the error-weighted norm (where the local error tolerance is 1): the
         default 3e-2 keeps the iteration error a few per cent of the local error, inside the range
         0.01-0.1 of Hairer & Wanner (IV.8; CVODE uses 0.1).  It was 1e-3 before 2026-12-18: measured
-        on the issue's work-precision case, 3e-2 takes 14 % less time (43 instead of 59
+        on the issue's work-precision case, 3e-2 takes 13-19 % less time (43 instead of 59
         factorisations), with errors in the same range (``benchmarks/bench_axisymmetric_dynamics.py``).
         With a fixed ``dt`` nothing scales it to the time error: a convergence study in space at
         fixed dt needs a small one (``tests/test_axisymmetric_dynamics.py``).  The constraint rows
