@@ -259,7 +259,10 @@ def incompressibility_defect(cell, x) -> dict:
     J = jacobian_value(u["b"], u["bt"], u["bs"], u["zt"], u["zs"], te[:, None], cell.metric["e"])
     d = np.abs(J - 1.0)
     i, k = np.unravel_index(int(np.argmax(d)), d.shape)
-    return {"max": float(d[i, k]), "R": float(np.sqrt(te[i])), "Z": float(cell.Zk[k])}
+    Z = float(cell.Zk[k])
+    if getattr(cell, "tilt", None) is not None:  # a tilted map: the point's own Z(s) + delta(t, s)
+        Z += float((cell._rad("w", "e", 0) @ cell.tilt @ cell.S["Eo"].T)[i, k])
+    return {"max": float(d[i, k]), "R": float(np.sqrt(te[i])), "Z": Z}
 
 
 #: smallest reference of a field's relative tail, per unit L (w = z - Z is rounding noise on a cylinder)
