@@ -43,8 +43,12 @@ import capelastic as ce
 OH = 1.0
 L_PAPER, L_QUICK = 100.0, 20.0
 ALPHAS = (10.0, 50.0, 100.0, 500.0)
+# newton_tol=1e-3, the former default of evolve (now 3e-2): the runs of the documented table and
+# figure.  Rerun with 3e-2 (2026-12-18): alpha = 10, 50 and 100 end at the same radii to 5 digits,
+# 1-30 % faster; alpha = 500 stops with a ConvergenceError at its coalescence (t = 340) instead of
+# reaching t = 379 (docs/examples.md).
 RUN = dict(n=8, N=400, amplitude=0.01, mode=None, seed=1, space_tol=1e-5, rtol=1e-3, t_end=500.0, steady_tol=1e-6,
-           N_max=16384, snapshot_dt=25.0, checkpoint_every=20)
+           N_max=16384, snapshot_dt=25.0, checkpoint_every=20, newton_tol=1e-3)
 QUICK = dict(n=8, N=32, amplitude=0.05, mode=None, seed=1, space_tol=1e-5, rtol=1e-3, t_end=100.0, steady_tol=0.0,
              snapshot_dt=10.0)
 DEFAULT_OUT = "fig1_paper_domain.png"
