@@ -10,7 +10,8 @@ Curves, all functions of alpha for one material and Ohnesorge number:
   :math:`\alpha_s(h_b)` (orange circles: the COAS pair there) on;
 * the large-alpha bead asymptote ``bead_asymp`` (black dashed);
 * markers: final states of slender time-stepped runs (periodic domain of a few fastest wavelengths,
-  random perturbation), string radius and the mean of the bead maxima.
+  random perturbation), string radius and the mean of the bead maxima, located between the grid
+  nodes (:func:`located_extremum`), not read off them.
 
 The selected states are computed through :func:`capelastic.sweeps.sweep` (joblib or dask).
 """
@@ -77,8 +78,45 @@ def _dynamics_marker(model: SlenderModel, Oh: float, periods: int, n: int, seed:
     r = model.evolve(Oh=Oh, length=L, n=n, initial=(z, h0, np.zeros_like(z)), output=None, t_end=t_stop,
                      steady_tol=1e-8, progress=False)
     h = r.h
-    peaks = [h[i] for i in range(len(h)) if h[i] >= h[i - 1] and h[i] >= h[(i + 1) % len(h)] and h[i] > 1.0]
-    return float(h.min()), float(np.mean(peaks)) if peaks else float(h.max()), r.status
+    peaks = [located_extremum(h, i, "max") for i in range(len(h))
+             if h[i] >= h[i - 1] and h[i] >= h[(i + 1) % len(h)] and h[i] > 1.0]
+    h_max = float(np.mean(peaks)) if peaks else located_extremum(h, int(np.argmax(h)), "max")
+    return located_extremum(h, int(np.argmin(h)), "min"), h_max, r.status
+
+
+def located_extremum(h, i: int, kind: str) -> float:
+    r"""The maximum (``kind="max"``) or minimum of periodic samples ``h`` on a uniform grid near the
+    grid extremum ``i``: the stationary value of the quartic through the five samples
+    ``i - 2 .. i + 2`` (periodic), found by Newton on its derivative within one cell of ``i``.
+
+    The grid value itself is off by up to :math:`|h''|\,\Delta z^2/8` when the true extremum lies
+    between nodes (a bead top of the phase map's slender runs, 256 cells over four wavelengths,
+    :math:`h'' \approx 1/2` at alpha = 50: up to ~4e-3); the quartic's error is
+    :math:`O(\Delta z^4)`.  Where the quartic has no extremum of
+    that kind within the cell (a flat or noisy top), the sample is returned."""
+    if kind not in ("max", "min"):
+        raise ValueError(f"kind={kind!r}: 'max' or 'min'")
+    h = np.asarray(h, dtype=float)
+    M = len(h)
+    if M < 5:
+        return float(h[i])
+    P = np.polynomial.polynomial
+    c = P.polyfit(np.arange(-2.0, 3.0), h[(i + np.arange(-2, 3)) % M], 4)
+    d1, d2 = P.polyder(c), P.polyder(c, 2)
+    flat = 1e-12 * max(float(np.max(np.abs(h))), 1e-300)  # curvature at the rounding level of h
+    u = 0.0
+    for _ in range(30):
+        curv = P.polyval(u, d2)
+        if (curv > -flat) if kind == "max" else (curv < flat):
+            return float(h[i])  # no extremum of that kind here
+        step = P.polyval(u, d1) / curv
+        u -= step
+        if abs(u) > 1.0:
+            return float(h[i])
+        if abs(step) < 1e-13:
+            break
+    v = float(P.polyval(u, c))
+    return max(v, float(h[i])) if kind == "max" else min(v, float(h[i]))
 
 
 def phase_map(material, *, Oh: float = 1.0, alpha_range=(None, 1000.0), n_alpha: int = 40, prestretch: float = 1.0,
