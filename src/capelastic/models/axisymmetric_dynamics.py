@@ -52,7 +52,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .axisymmetric_cell import PRIMS, AxisymmetricCell, kinematics
+from .axisymmetric_cell import PRIMS, AxisymmetricCell
 
 __all__ = ["AxisymmetricDynamics", "DIAGNOSTICS"]
 
@@ -210,8 +210,7 @@ class AxisymmetricDynamics:
     # ------------------------------------------------------------------ viscous terms
     def _visc_local(self, prims, pv, complex_step: bool = False):
         """Pointwise viscous force in the primitives, (5, ...) -- and its 5x5 velocity Jacobian."""
-        kin = kinematics(prims["b"], prims["bt"], prims["bs"], prims["zt"], prims["zs"], self.te, self.cell.dZk,
-                         order=1)
+        kin = self.cell.kinematics_at(prims, "e", order=1)  # the cell's own metric (one path)
         F, dF = kin
         G = np.einsum("df...,fu...->du...", rate_matrix(F), dF)  # D = G d(prims)/dt
         P = np.stack([pv[k] for k in PRIMS])

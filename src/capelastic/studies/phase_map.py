@@ -78,8 +78,10 @@ def _dynamics_marker(model: SlenderModel, Oh: float, periods: int, n: int, seed:
     r = model.evolve(Oh=Oh, length=L, n=n, initial=(z, h0, np.zeros_like(z)), output=None, t_end=t_stop,
                      steady_tol=1e-8, progress=False)
     h = r.h
+    # a bead whose top falls between two equal samples is one peak, not two (it would weigh double
+    # in the mean): >= on the left, > on the right
     peaks = [located_extremum(h, i, "max") for i in range(len(h))
-             if h[i] >= h[i - 1] and h[i] >= h[(i + 1) % len(h)] and h[i] > 1.0]
+             if h[i] >= h[i - 1] and h[i] > h[(i + 1) % len(h)] and h[i] > 1.0]
     h_max = float(np.mean(peaks)) if peaks else located_extremum(h, int(np.argmax(h)), "max")
     return located_extremum(h, int(np.argmin(h)), "min"), h_max, r.status
 
