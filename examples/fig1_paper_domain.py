@@ -21,7 +21,9 @@ that drift, and following it to rest would take thousands of time units more.
 
 Each run writes ``fig1_paper_domain_alpha<a>.h5`` next to the PNG (parameters, versions, units,
 snapshots every 25 time units, checkpoints): a run stopped by ``--wall-time`` (or killed) resumes
-from its file on the next call, and a finished file is read back instead of recomputed.
+from its file on the next call, and a finished file is read back instead of recomputed.  A run
+whose step fails is recorded in its file (status "failed", its last accepted state) and drawn as
+not finished; the other alphas go on.
 
 Run time (2 cores, 2026-12-18): see docs/examples.md (alpha = 50: the issue's 10-minute goal).
 ``--quick`` (L = 20, alpha = 10, to t = 40: about 10 s) is what the tests use.
@@ -58,22 +60,32 @@ material = ce.NeoHookean()
 
 
 def run_alpha(alpha, path: Path, quick=False, wall_time=None):
-    """One run of the paper's set-up at ``alpha``: read back if its file is finished, resumed if it
-    was stopped, computed otherwise."""
+    """One run of the paper's set-up at ``alpha``: read back if its file is finished (or failed),
+    resumed if it was stopped, computed otherwise.
+
+    A run whose step fails (a ``ConvergenceError``: alpha = 500 with the default Newton tolerance
+    stops at its coalescence) is not the end of the figure: evolve records it in its file (status
+    "failed", the last accepted state) and it is read back from there, drawn as not finished.  A
+    failed file is not resumed (the same settings fail the same way); delete it to recompute."""
     # ----------------------------------------------------------------------- Model
     model = ce.AxisymmetricModel(material, alpha)
     kw = dict(Oh=OH, length=L_QUICK if quick else L_PAPER, boundary="paper", basis="elements",
               **(QUICK if quick else RUN))
     # ----------------------------------------------------------------------- Solve
+    restart = None
     if path.exists():
         try:
             done = ce.read_result(path)
-        except ce.CheckpointError:  # an interrupted run (killed, or stopped by an error): resume it
+        except ce.CheckpointError:  # an interrupted run (killed): resume it
             done = None
-        if done is not None and done.status in ("steady", "t_end"):
+        if done is not None and done.status in ("steady", "t_end", "failed"):
             return done
-        return model.evolve(output=path, restart=path, wall_time=wall_time, **kw)
-    return model.evolve(output=path, wall_time=wall_time, **kw)
+        restart = path
+    try:
+        return model.evolve(output=path, restart=restart, wall_time=wall_time, **kw)
+    except ce.ConvergenceError as exc:
+        print(f"alpha = {alpha:g}: the run failed ({exc}); its last accepted state is read from {path}")
+        return ce.read_result(path)
 
 
 def main(out=None, quick=False, alphas=None, wall_time=None) -> dict:
@@ -122,8 +134,9 @@ def main(out=None, quick=False, alphas=None, wall_time=None) -> dict:
                    n_jobs=1)
     ax = fig.add_subplot(gs[len(alphas):, 0])
     pm.plot(ax=ax)
-    # a run that did not reach its end (alpha = 500: the step size collapsed at t = 379, see
-    # docs/examples.md) is drawn open: its radii are not those of a stationary, resolved pattern
+    # a run that did not reach its end (alpha = 500: the step size collapsed at t = 379, or with
+    # the default Newton tolerance a failed step at t = 340; docs/examples.md) is drawn open: its
+    # radii are not those of a stationary, resolved pattern
     done = [a for a in runs if runs[a].status in ("steady", "t_end")]
     late = [a for a in runs if a not in done]
     L_run = runs[next(iter(runs))].params["length"]

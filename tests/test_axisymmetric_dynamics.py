@@ -222,6 +222,56 @@ def test_restart_reproduces_the_uninterrupted_run(nh10, tmp_path):
     assert len(back.remaps) == len(full.remaps)
 
 
+def test_a_failed_run_is_recorded_readable_and_resumable(nh10, tmp_path, fail_step):
+    """A step that fails ends the run with a ConvergenceError, and the file records the run up to
+    its last accepted step with status "failed" and the error's message: it reads back as a result
+    that says so (the same final state as a run stopped there by max_steps), and it resumes from
+    that state bit for bit to the uninterrupted run's end."""
+    full = nh10.evolve(output=tmp_path / "full.h5", **_RESTART_KW)
+    path = tmp_path / "failed.h5"
+    restore = fail_step("advance", 6)
+    with pytest.raises(ce.ConvergenceError, match="step size underflow") as exc:
+        nh10.evolve(output=path, **_RESTART_KW)
+    restore()
+    assert exc.value.diagnostics["output"] == str(path.resolve())
+    assert any("status 'failed'" in n for n in exc.value.__notes__)
+    back = ce.read_result(path)
+    assert back.status == "failed" and back.stats["failure"] == str(exc.value)
+    steps = back.stats["accepted"]
+    assert 0 < steps < full.stats["accepted"] and back.t[-1] == exc.value.diagnostics["t"] > 0
+    assert back.snapshot_t[-1] == back.t[-1] and np.isfinite(back.error_estimate)
+    assert "J_defect" in back.stats and back.stats["final_grid"] == exc.value.diagnostics["grid"]
+    there = nh10.evolve(output=tmp_path / "there.h5", max_steps=steps, **_RESTART_KW)
+    assert np.array_equal(back.h, there.h) and np.array_equal(back.t, there.t)
+    res = nh10.evolve(output=path, restart=path, **_RESTART_KW)
+    assert res.status == full.status and np.array_equal(res.t, full.t) and np.array_equal(res.h, full.h)
+    assert ce.read_result(path).status == full.status and "failure" not in res.stats
+
+
+def test_a_resumed_run_killed_midway_does_not_read_as_the_previous_end(nh10, tmp_path, monkeypatch):
+    """A file reopened to resume drops the previous call's end (status, stats, error estimate):
+    a resumed run interrupted before its end reads as interrupted, never as the earlier stop with
+    the newer rows after it."""
+    path = tmp_path / "part.h5"
+    nh10.evolve(output=path, max_steps=8, **_RESTART_KW)
+    assert ce.read_result(path).status == "max_steps"
+    from capelastic.numerics import bdf2
+
+    real, calls = bdf2.advance, [0]
+
+    def interrupted(*a):  # a kill after some steps (KeyboardInterrupt: the file is closed, not sealed final)
+        calls[0] += 1
+        if calls[0] == 4:
+            raise KeyboardInterrupt
+        return real(*a)
+
+    monkeypatch.setattr(bdf2, "advance", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        nh10.evolve(output=path, restart=path, **_RESTART_KW)
+    with pytest.raises(ce.CheckpointError, match="interrupted"):
+        ce.read_result(path)
+
+
 @pytest.mark.slow
 def test_killed_run_resumes_exactly(nh10, tmp_path):
     """SIGKILL at the third checkpoint: the resumed run is bit-identical."""
@@ -285,13 +335,16 @@ def test_bad_input(nh10, kw, match):
         nh10.evolve(**base)
 
 
-def test_a_step_that_cannot_converge_is_an_error_naming_the_tails(nh10):
+def test_a_step_that_cannot_converge_is_an_error_naming_the_tails(nh10, tmp_path):
     """A fixed step far too large for the nonlinear start: the Newton iteration fails and the run
     stops with a ConvergenceError that says so and names both spectral tails (the radial one is
     not adapted: n is the user's), never a returned state."""
     with pytest.raises(ce.ConvergenceError, match=r"fixed step dt=50.*axial tail .* space_tol=1e-06; radial tail "
                                                   r".* at n=6, which is not adapted") as exc:
-        nh10.evolve(Oh=1.0, length=16.0, n=6, N=16, amplitude=0.5, mode=1, dt=50.0, t_end=400.0, steady_tol=0.0)
+        nh10.evolve(Oh=1.0, length=16.0, n=6, N=16, amplitude=0.5, mode=1, dt=50.0, t_end=400.0, steady_tol=0.0,
+                    output=tmp_path / "failed.h5")
+    back = ce.read_result(tmp_path / "failed.h5")  # the file records the run to its last accepted state: the start
+    assert back.status == "failed" and back.t[-1] == 0.0 and back.stats["failure"] == str(exc.value)
     assert exc.value.diagnostics["grid"][0] == 6 and set(exc.value.diagnostics["tails"]) == {"axial", "radial"}
     jd = exc.value.diagnostics["J_defect"]
     assert "|J - 1| between the collocation points" in str(exc.value) and 0 < jd["max"] and 0 < jd["R"] < 1

@@ -392,3 +392,17 @@ def test_fig1_paper_domain(tmp_path_factory):
         ce.read_result(part)
     res = mod.run_alpha(10.0, part, quick=True)
     assert res.status == "t_end" and np.array_equal(res.h, r.h)
+
+
+def test_fig1_paper_domain_draws_a_failed_run(tmp_path, fail_step):
+    """A run whose step fails does not end the figure: its file records the last accepted state
+    (status "failed"), which is drawn as not finished, and a second call reads it back."""
+    out = tmp_path / "fig1_paper_domain.png"
+    mod = load("fig1_paper_domain")
+    restore = fail_step("advance", 4)
+    r = mod.main(out=str(out), quick=True)["runs"][10.0]
+    restore()
+    assert out.stat().st_size > 10_000 and r.status == "failed" and 0 < r.t[-1] < 100.0
+    assert "step size underflow" in r.stats["failure"]
+    again = mod.run_alpha(10.0, out.with_name("fig1_paper_domain_alpha10.h5"), quick=True)
+    assert again.status == "failed" and np.array_equal(again.h, r.h)

@@ -297,6 +297,44 @@ def test_restart_reproduces_uninterrupted_run(nh50, tmp_path):
         assert f.attrs["kind"] == "slender-evolution" and f.attrs["alpha"] == 50.0
 
 
+def test_a_failed_run_is_recorded_and_a_resumed_file_drops_the_previous_end(nh50, tmp_path, fail_step, monkeypatch):
+    """The slender driver shares the full one's record of a failed step (status "failed", the last
+    accepted state, the message in stats; resumable bit for bit), and a file reopened to resume
+    drops the previous end, so a resume killed midway reads as interrupted (status None)."""
+    L = nh50.fastest_mode(1.0).wavelength
+    kw = dict(Oh=1.0, length=L, n=48, mode=1, amplitude=0.01, t_end=60.0, checkpoint_every=50)
+    full = nh50.evolve(output=tmp_path / "full.h5", **kw)
+    path = tmp_path / "failed.h5"
+    restore = fail_step("advance_compiled", 3)
+    with pytest.raises(ce.ConvergenceError, match="step size underflow") as exc:
+        nh50.evolve(output=path, **kw)
+    restore()
+    back = ce.read_result(path)
+    assert back.status == "failed" and back.stats["failure"] == str(exc.value)
+    assert exc.value.diagnostics["output"] == str(path.resolve()) and back.t[-1] == exc.value.diagnostics["t"] > 0
+    there = nh50.evolve(output=tmp_path / "there.h5", max_steps=back.stats["accepted"], **kw)
+    assert np.array_equal(back.h, there.h) and np.array_equal(back.t, there.t)
+    res = nh50.evolve(output=path, restart=path, **kw)
+    assert res.status == full.status and np.array_equal(res.h, full.h) and np.array_equal(res.t, full.t)
+    part = tmp_path / "part.h5"
+    nh50.evolve(output=part, max_steps=60, **kw)
+    assert ce.read_result(part).status == "max_steps"
+    from capelastic.numerics import bdf2
+
+    real, calls = bdf2.advance_compiled, [0]
+
+    def killed(*a):  # stands for a kill after some steps (the exception closes the file)
+        calls[0] += 1
+        if calls[0] == 2:
+            raise KeyboardInterrupt
+        return real(*a)
+
+    monkeypatch.setattr(bdf2, "advance_compiled", killed)
+    with pytest.raises(KeyboardInterrupt):
+        nh50.evolve(output=part, restart=part, **kw)
+    assert ce.read_result(part).status is None
+
+
 def test_result_hdf5_round_trip(nh50, steady50, tmp_path):
     _, r = steady50
     r.to_hdf5(tmp_path / "copy.h5")

@@ -45,7 +45,9 @@ class AxisymmetricEvolution(Result):
     remaps : list of dict
         Every rebuild of the axial map: time, step, (n, N), tails before and after.
     status : str
-        "t_end", "steady", "wall_time", "max_steps".
+        Why the run stopped: "t_end", "steady", "wall_time", "max_steps", or "failed" (read back
+        from the file of a run whose step failed with a ConvergenceError: the state is the last
+        accepted one, ``stats["failure"]`` the error's message; not a finished or resolved run).
     params, stats : dict
     path : str or None
     """

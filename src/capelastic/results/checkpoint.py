@@ -49,8 +49,14 @@ class EvolutionFile:
         name -> (unit, description), in column order, ``t`` first.
     """
 
+    #: attributes that describe a run's end (written when a call of the driver returns or its
+    #: step fails); a reopened file drops them, so that a resumed run killed midway reads as
+    #: interrupted, not as the previous call's end with the new rows after it
+    END_ATTRS = ("status", "stats", "error_estimate", "remaps")
+
     def __init__(self, f, kind, snapshot_fields: dict, diagnostics: dict):
         self.f = f
+        self.path = os.path.abspath(f.filename)
         self.kind = kind
         self.snapshot_fields = dict(snapshot_fields)
         self.diag_names = tuple(diagnostics)
@@ -90,6 +96,9 @@ class EvolutionFile:
 
         mark_growing(path)  # a kill while appending leaves a stale seal, never a broken one
         f = h5py.File(path, "a")
+        for name in cls.END_ATTRS:
+            if name in f.attrs:
+                del f.attrs[name]
         self = cls(f, kind, snapshot_fields, diagnostics)
         for name in self.diag_names:
             f["diagnostics"][name].resize((n_diag,))
@@ -142,7 +151,9 @@ class EvolutionFile:
         """Close the file and seal it (a growing file: a run killed before this leaves the seal
         stale, which costs the next reader a probe, never the run).  A seal that cannot be written
         is a warning: it must not mask the error a failing run is closing its file for."""
-        path = os.path.abspath(self.f.filename)
+        if not self.f.id.valid:  # closed already (a failed run's epilogue closes it first)
+            return
+        path = self.path
         self.f.close()
         try:
             seal(path, final=False)

@@ -36,7 +36,9 @@ class EvolutionResult(Result):
     snapshot_t, snapshot_h, snapshot_v : ndarray
         Stored snapshots.
     status : str
-        Why the run stopped: "t_end", "steady", "wall_time", "max_steps".
+        Why the run stopped: "t_end", "steady", "wall_time", "max_steps", or "failed" (read back
+        from the file of a run whose step failed with a ConvergenceError: the state is the last
+        accepted one, ``stats["failure"]`` the error's message; not a finished or resolved run).
     params : dict
         alpha, prestretch, Oh, length, n, boundary, material.
     stats : dict

@@ -10,8 +10,10 @@ import math
 import os
 import sys
 import time
+import warnings
 from pathlib import Path
 
+from ..errors import ConvergenceError
 from ..results.checkpoint import EvolutionFile
 
 __all__ = ["open_output", "progress_bar", "next_snapshot_time", "want_progress", "RunLog"]
@@ -142,11 +144,31 @@ class RunLog:
         return np.concatenate(self.rows, axis=0) if self.rows else np.zeros((0, ncols))
 
     @contextlib.contextmanager
-    def running(self):
+    def running(self, finish=None):
         """The loop's context: on any error the file is closed (its last checkpoint stays
-        complete) and the error goes on; the progress bar is closed in any case."""
+        complete) and the error goes on; the progress bar is closed in any case.
+
+        ``finish(reason, failure)``, the driver's epilogue, records a run whose step failed (a
+        :class:`~capelastic.ConvergenceError`) as a finished file of status ``"failed"``: the last
+        accepted state as the final snapshot and checkpoint, the error's message in ``stats``.
+        Such a file reads back (:func:`capelastic.read_result`) as a result that says it failed,
+        and resumes from that state; the error still propagates, with the file named in its
+        diagnostics (``"output"``).  An error while recording it is a warning, never a mask."""
         try:
             yield self
+        except ConvergenceError as exc:
+            if self.ef is not None and finish is not None:
+                try:
+                    finish("failed", str(exc))
+                    exc.diagnostics.setdefault("output", self.ef.path)
+                    exc.add_note(f"the run up to its last accepted step is recorded in {self.ef.path} (status "
+                                 "'failed'; capelastic.read_result reads it)")
+                except Exception as rec:  # noqa: BLE001 -- the step's error is the one to report
+                    warnings.warn(f"could not record the failed run in its file ({type(rec).__name__}: {rec}); its "
+                                  "last checkpoint stays complete", RuntimeWarning, stacklevel=3)
+            if self.ef is not None:
+                self.ef.close()
+            raise
         except BaseException:
             if self.ef is not None:
                 self.ef.close()

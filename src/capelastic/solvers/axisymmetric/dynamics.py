@@ -671,7 +671,9 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     ValueError
         Bad parameters (named with their admissible range).
     ConvergenceError
-        Step-size underflow, or a grid that cannot follow the thread within N_max.
+        Step-size underflow, or a grid that cannot follow the thread within N_max.  With
+        ``output``, the run up to its last accepted step is first recorded in the file with status
+        "failed" (``diagnostics["output"]``): it reads back with :func:`capelastic.read_result`.
     CheckpointError
         A restart file that is not a complete, intact checkpoint of the same run.
     """
@@ -804,7 +806,25 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                           {**settings, "next_snapshot": next_snap, "remaps": json.dumps(remaps),
                            "steady_rebuilds": steady_rebuilds, "map_span": run.cell.map.span})
 
-    with log.running():
+    def finish(why, failure=None):
+        """The end of this call (also of a failed one): the final snapshot, a checkpoint, the status."""
+        log.final_snapshot(tinfo[0], lambda: run.snapshot(tinfo[0], yn))
+        tails = run.tails(yn)
+        stats = {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
+                 "factorisations": int(iinfo[4]), "wall_s": time.perf_counter() - t0_wall,
+                 "final_grid": [run.n, run.N], "unknowns": int(run.cell.n_dof), "tails": tails,
+                 "J_defect": incompressibility_defect(run.cell, run.dyn.x_of(yn)),
+                 **({} if failure is None else {"failure": failure})}
+        if ef is not None:
+            checkpoint()
+            ef.f.attrs["status"] = str(why)
+            ef.f.attrs["stats"] = json.dumps(stats)
+            ef.f.attrs["remaps"] = json.dumps(remaps)
+            ef.f.attrs["error_estimate"] = float(tails["axial"])
+            ef.close()
+        return stats, float(tails["axial"])
+
+    with log.running(finish):
         while True:
             left = remap_every - int(iinfo[1]) % remap_every
             if max_steps is not None:
@@ -859,20 +879,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
             if log.out_of_time():
                 reason = "wall_time"
                 break
-    log.final_snapshot(tinfo[0], lambda: run.snapshot(tinfo[0], yn))
-    tails = run.tails(yn)
-    est = float(tails["axial"])
-    stats = {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
-             "factorisations": int(iinfo[4]), "wall_s": time.perf_counter() - t0_wall, "final_grid": [run.n, run.N],
-             "unknowns": int(run.cell.n_dof), "tails": tails,
-             "J_defect": incompressibility_defect(run.cell, run.dyn.x_of(yn))}
-    if ef is not None:
-        checkpoint()
-        ef.f.attrs["status"] = str(reason)
-        ef.f.attrs["stats"] = json.dumps(stats)
-        ef.f.attrs["remaps"] = json.dumps(remaps)
-        ef.f.attrs["error_estimate"] = est
-        ef.close()
+    stats, est = finish(reason)
     diag = np.concatenate([prior_diag, log.diagnostics(len(DIAG_NAMES))], axis=0)
     st = list(prior_snaps) + list(log.snaps)
     col = {k: diag[:, i].copy() for i, k in enumerate(DIAG_NAMES)}

@@ -23,6 +23,7 @@ exactly at the discrete viscous dissipation rate.
 
 from __future__ import annotations
 
+import json
 import math
 import time
 
@@ -203,6 +204,15 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
     Returns
     -------
     capelastic.results.evolution.EvolutionResult
+
+    Raises
+    ------
+    ConvergenceError
+        Step-size underflow (the state left the material's domain, or the grid is too coarse).
+        With ``output``, the run up to its last accepted step is first recorded in the file with
+        status "failed" (``diagnostics["output"]``): it reads back with :func:`capelastic.read_result`.
+    CheckpointError
+        A restart file that is not a complete, intact checkpoint of the same run.
     """
     from ...results.evolution import EvolutionResult
 
@@ -282,7 +292,20 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
         log.flush()
         _write_checkpoint(ef, yn, ym1, yJ, tinfo, iinfo, {**settings, "next_snapshot": next_snap})
 
-    with log.running():
+    def finish(why, failure=None):
+        """The end of this call (also of a failed one): the final snapshot, a checkpoint, the status."""
+        log.final_snapshot(tinfo[0], lambda: _snap(disc, tinfo[0], yn))
+        stats = {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
+                 "factorisations": int(iinfo[4]), "wall_s": time.perf_counter() - t0_wall,
+                 **({} if failure is None else {"failure": failure})}
+        if ef is not None:
+            checkpoint()
+            ef.f.attrs["status"] = str(why)
+            ef.f.attrs["stats"] = json.dumps(stats)
+            ef.close()
+        return stats
+
+    with log.running(finish):
         while True:
             left = chunk
             if total_limit is not None:
@@ -311,19 +334,12 @@ def evolve(model, *, Oh, length, n=256, boundary="periodic", amplitude=0.01, mod
             if log.out_of_time():
                 reason = "wall_time"
                 break
-    log.final_snapshot(tinfo[0], lambda: _snap(disc, tinfo[0], yn))
+    stats = finish(reason)
     new_diag = log.diagnostics(len(_DIAG_NAMES))
-    if ef is not None:
-        checkpoint()
-        ef.f.attrs["status"] = reason
-        ef.close()
     # full history (including the part before a restart)
     all_diag = np.concatenate([prior_diag, new_diag], axis=0)
     st = list(prior_snaps) + list(log.snaps)
-    return EvolutionResult.from_run(model, Oh, disc, yn, all_diag, st, reason,
-                                    {"accepted": int(iinfo[1]), "rejected": int(iinfo[2]), "newton": int(iinfo[3]),
-                                     "factorisations": int(iinfo[4]),
-                                     "wall_s": time.perf_counter() - t0_wall}, output)
+    return EvolutionResult.from_run(model, Oh, disc, yn, all_diag, st, reason, stats, output)
 
 
 def read_evolution(path):
