@@ -16,22 +16,37 @@ if "CAPELASTIC_CACHE_DIR" not in os.environ:
     os.environ["CAPELASTIC_CACHE_DIR"] = tempfile.mkdtemp(prefix="capelastic-cache-")
 
 
+def _on_kth_call(monkeypatch, name: str, k: int, action):
+    """Replace ``capelastic.numerics.bdf2.<name>`` by a wrapper whose k-th call returns
+    ``action()`` instead of stepping; returns the function that restores the real stepper."""
+    from capelastic.numerics import bdf2
+
+    real, calls = getattr(bdf2, name), [0]
+
+    def wrapped(*a):
+        calls[0] += 1
+        return action() if calls[0] == k else real(*a)
+
+    monkeypatch.setattr(bdf2, name, wrapped)
+    return lambda: monkeypatch.setattr(bdf2, name, real)
+
+
 @pytest.fixture
 def fail_step(monkeypatch):
     """``fail_step(name, k)``: make the time stepper ``capelastic.numerics.bdf2.<name>`` (the one a
     driver calls: ``advance`` or ``advance_compiled``) report a failed step on its k-th call,
     before it steps, so that a run stops with a ConvergenceError at a known state; returns the
     function that restores the real stepper."""
-    from capelastic.numerics import bdf2
+    return lambda name, k: _on_kth_call(monkeypatch, name, k, lambda: (-1, 0))
 
-    def fail(name: str, k: int):
-        real, calls = getattr(bdf2, name), [0]
 
-        def wrapped(*a):
-            calls[0] += 1
-            return (-1, 0) if calls[0] == k else real(*a)
+@pytest.fixture
+def interrupt_step(monkeypatch):
+    """``interrupt_step(name, k)``: the k-th call of the stepper ``bdf2.<name>`` raises
+    KeyboardInterrupt, which stands for a run killed midway (the exception closes the file
+    without an end; a real SIGKILL is tested in the slow tests)."""
 
-        monkeypatch.setattr(bdf2, name, wrapped)
-        return lambda: monkeypatch.setattr(bdf2, name, real)
+    def interrupt():
+        raise KeyboardInterrupt
 
-    return fail
+    return lambda name, k: _on_kth_call(monkeypatch, name, k, interrupt)

@@ -248,24 +248,14 @@ def test_a_failed_run_is_recorded_readable_and_resumable(nh10, tmp_path, fail_st
     assert ce.read_result(path).status == full.status and "failure" not in res.stats
 
 
-def test_a_resumed_run_killed_midway_does_not_read_as_the_previous_end(nh10, tmp_path, monkeypatch):
+def test_a_resumed_run_killed_midway_does_not_read_as_the_previous_end(nh10, tmp_path, interrupt_step):
     """A file reopened to resume drops the previous call's end (status, stats, error estimate):
     a resumed run interrupted before its end reads as interrupted, never as the earlier stop with
     the newer rows after it."""
     path = tmp_path / "part.h5"
     nh10.evolve(output=path, max_steps=8, **_RESTART_KW)
     assert ce.read_result(path).status == "max_steps"
-    from capelastic.numerics import bdf2
-
-    real, calls = bdf2.advance, [0]
-
-    def interrupted(*a):  # a kill after some steps (KeyboardInterrupt: the file is closed, not sealed final)
-        calls[0] += 1
-        if calls[0] == 4:
-            raise KeyboardInterrupt
-        return real(*a)
-
-    monkeypatch.setattr(bdf2, "advance", interrupted)
+    interrupt_step("advance", 4)  # a kill after some steps (the file is closed, not sealed final)
     with pytest.raises(KeyboardInterrupt):
         nh10.evolve(output=path, restart=path, **_RESTART_KW)
     with pytest.raises(ce.CheckpointError, match="interrupted"):

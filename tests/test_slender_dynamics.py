@@ -297,7 +297,7 @@ def test_restart_reproduces_uninterrupted_run(nh50, tmp_path):
         assert f.attrs["kind"] == "slender-evolution" and f.attrs["alpha"] == 50.0
 
 
-def test_a_failed_run_is_recorded_and_a_resumed_file_drops_the_previous_end(nh50, tmp_path, fail_step, monkeypatch):
+def test_a_failed_run_is_recorded_and_a_resumed_file_drops_the_previous_end(nh50, tmp_path, fail_step, interrupt_step):
     """The slender driver shares the full one's record of a failed step (status "failed", the last
     accepted state, the message in stats; resumable bit for bit), and a file reopened to resume
     drops the previous end, so a resume killed midway reads as interrupted (status None)."""
@@ -319,17 +319,7 @@ def test_a_failed_run_is_recorded_and_a_resumed_file_drops_the_previous_end(nh50
     part = tmp_path / "part.h5"
     nh50.evolve(output=part, max_steps=60, **kw)
     assert ce.read_result(part).status == "max_steps"
-    from capelastic.numerics import bdf2
-
-    real, calls = bdf2.advance_compiled, [0]
-
-    def killed(*a):  # stands for a kill after some steps (the exception closes the file)
-        calls[0] += 1
-        if calls[0] == 2:
-            raise KeyboardInterrupt
-        return real(*a)
-
-    monkeypatch.setattr(bdf2, "advance_compiled", killed)
+    interrupt_step("advance_compiled", 2)  # a kill after some steps
     with pytest.raises(KeyboardInterrupt):
         nh50.evolve(output=part, restart=part, **kw)
     assert ce.read_result(part).status is None
