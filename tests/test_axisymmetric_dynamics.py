@@ -317,6 +317,8 @@ def test_restart_refuses_a_different_run(nh10, tmp_path):
     (dict(t_end=np.inf, steady_tol=0.0), "steady_tol"),
     (dict(n_r=8), "n=6 and n_r=8"),
     (dict(n_z=24), "N=16 and n_z=24"),
+    (dict(n_max=4), r"n_max=4 \(largest radial nodes\) is outside the admissible range: an integer 6 <= n_max <= 40"),
+    (dict(n_max=8, J_tol=0.0), "J_tol"),
 ])
 def test_bad_input(nh10, kw, match):
     base = dict(Oh=1.0, length=10.0, n=6, N=16, t_end=1.0)
@@ -391,6 +393,34 @@ def test_incompressibility_defect_converges_spectrally_in_n(nh10):
     assert set(jd) == {"max", "R", "Z"} and 0 < jd["max"] < 1e-6 and 0 <= jd["Z"] <= 8.0
 
 
+def test_radial_refinement_raises_n_where_it_lowers_the_J_defect(nh10, tmp_path):
+    """n_max > n: where the J defect away from the clamp exceeds J_tol, n is raised by 4 -- kept
+    only where that lowers the defect by 2x at least (the defect also holds the axial error, which
+    more radial nodes cannot lower), a declined raise tried again only once the defect has
+    doubled.  From n = 4 on the paper's domain (L = 20, alpha = 10): the volume to rounding and
+    the energy decay through the raise, the final grid n = 8, and a run resumed from a checkpoint
+    before the raise makes the same decisions, bit for bit."""
+    kw = dict(Oh=1.0, length=20.0, boundary="paper", basis="elements", n=4, N=32, amplitude=0.05, mode=None, seed=1,
+              space_tol=1e-5, rtol=1e-3, t_end=40.0, steady_tol=0.0, n_max=8, J_tol=1e-6, checkpoint_every=5)
+    r = nh10.evolve(output=tmp_path / "full.h5", **kw)
+    radial = [e for e in r.remaps if e.get("radial")]
+    kept = [e for e in radial if not e.get("declined")]
+    assert len(kept) == 1 and kept[0]["from"][0] == 4 and kept[0]["to"][0] == 8 and r.stats["final_grid"][0] == 8
+    assert kept[0]["J_before"]["max"] > 1e-6 and kept[0]["J_after"]["max"] < kept[0]["J_before"]["max"] / 2
+    tried = [e["J_before"]["max"] for e in radial]
+    assert all(b > 2 * a for a, b in zip(tried, tried[1:])), tried  # a declined raise: retried at twice the defect
+    for e in radial[:-1]:
+        assert e["declined"] and e["J_trial"]["max"] > e["J_before"]["max"] / 2 and e["trial"][0] == 8
+    assert np.abs(r.volume / r.volume[0] - 1).max() < 1e-12
+    E = r.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max()) and E[-1] < E[0]
+    part = tmp_path / "part.h5"
+    nh10.evolve(output=part, max_steps=kept[0]["step"] - 3, **kw)
+    assert ce.read_result(part).stats["final_grid"][0] == 4
+    res = nh10.evolve(output=part, restart=part, **kw)
+    assert res.remaps == r.remaps and np.array_equal(res.h, r.h) and np.array_equal(res.t, r.t)
+
+
 def test_grid_names_of_the_issue_are_the_same_parameters(nh10):
     """n_r, n_z (radial x axial points, as the paper counts them) are n, N."""
     kw = dict(Oh=1.0, length=10.0, t_end=1.0, steady_tol=0.0)
@@ -428,6 +458,11 @@ def test_cli_evolve_axisymmetric(tmp_path, capsys):
     assert ce.read_result(tmp_path / "p.h5").params["boundary"] == "paper"
     assert main(argv[:-3] + ["--full-period", "-o", str(tmp_path / "f.h5"), "--json"]) == 0
     assert ce.read_result(tmp_path / "f.h5").params["symmetric"] is False
+    import h5py
+
+    assert main(argv[:-3] + ["--n-max", "10", "--J-tol", "0.05", "-o", str(tmp_path / "r.h5"), "--json"]) == 0
+    with h5py.File(tmp_path / "r.h5", "r") as f:
+        assert f.attrs["n_max"] == 10 and f.attrs["J_tol"] == 0.05
 
 
 def test_damaged_evolution_files_are_refused(nh10, tmp_path):

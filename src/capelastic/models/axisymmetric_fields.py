@@ -232,7 +232,7 @@ def resolution_tails(cell, x) -> dict:
     return {"radial": rad, "axial": ax}
 
 
-def incompressibility_defect(cell, x) -> dict:
+def incompressibility_defect(cell, x, Z_max: float | None = None) -> dict:
     r"""Largest :math:`|J - 1|` at the elastic quadrature points, and where it lies.
 
     The constraint holds at the Gauss(n - 1) pressure points in t (weakly in s); the elastic
@@ -248,6 +248,15 @@ def incompressibility_defect(cell, x) -> dict:
     (where the step size collapsed), both at the neck -- and 3.1 at n = 12, t = 395.  The radial
     tails of the same states: 5e-4 to 9.5e-4 against 1.1e-3 to 3.3e-3.
 
+    Parameters
+    ----------
+    cell : AxisymmetricCell
+    x : ndarray
+        The cell's unknowns (positions and pressures).
+    Z_max : float, optional
+        Only the points of reference Z <= Z_max (to leave out the clamped corner, whose defect
+        does not fall with n: 2.8e-5 at n = 8 and 5.0e-5 at n = 16 on the same state).
+
     Returns
     -------
     dict
@@ -258,6 +267,8 @@ def incompressibility_defect(cell, x) -> dict:
     te = cell.t_pts["e"]
     J = jacobian_value(u["b"], u["bt"], u["bs"], u["zt"], u["zs"], te[:, None], cell.metric["e"])
     d = np.abs(J - 1.0)
+    if Z_max is not None:
+        d = np.where(np.asarray(cell.Zk)[None, :] <= Z_max, d, 0.0)
     i, k = np.unravel_index(int(np.argmax(d)), d.shape)
     Z = float(cell.Zk[k])
     if getattr(cell, "tilt", None) is not None:  # a tilted map: the point's own Z(s) + delta(t, s)

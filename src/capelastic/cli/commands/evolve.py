@@ -20,6 +20,10 @@ def add_arguments(p):
     p.add_argument("--N", type=int, default=32, help="axisymmetric: initial axial nodes (default 32; grows)")
     p.add_argument("--space-tol", type=float, default=1e-6, help="axisymmetric: largest axial spectral tail "
                    "(default 1e-6)")
+    p.add_argument("--n-max", type=int, default=None, help="axisymmetric: largest radial nodes; n is raised by 4 "
+                   "where the J defect exceeds --J-tol (default: n, not adapted)")
+    p.add_argument("--J-tol", type=float, default=0.1, help="axisymmetric: largest |J - 1| between the collocation "
+                   "points before n is raised (default 0.1; with --n-max)")
     p.add_argument("--boundary", choices=["periodic", "paper"], default="periodic",
                    help="periodic cell (default) or the paper's Fig. 1 domain -L..L, clamped at z = +-L")
     p.add_argument("--basis", choices=["fourier", "lobatto", "elements"], default=None,
@@ -61,6 +65,7 @@ def run(args):
         m = AxisymmetricModel(mat, args.alpha)
         length = args.length if args.length is not None else m.fastest_mode(args.Oh).wavelength
         r = m.evolve(Oh=args.Oh, length=length, n=8 if args.n is None else args.n, N=args.N, space_tol=args.space_tol,
+                     n_max=args.n_max, J_tol=args.J_tol,
                      boundary=args.boundary, basis=args.basis, symmetric=not args.full_period,
                      steady_tol=1e-7 if args.steady_tol is None else args.steady_tol,
                      checkpoint_every=100 if args.checkpoint_every is None else args.checkpoint_every, **common)
@@ -71,9 +76,10 @@ def run(args):
                 f"energy = {d['energy']:.10g}, volume drift = {d['volume_drift']:.3g}\noutput: {d['path']}")
         emit(args, d, text)
         return 0
-    if args.basis is not None or args.full_period:
-        raise ValueError(f"--basis={args.basis!r} / --full-period: options of --model axisymmetric (the slender "
-                         "model has no axial basis and no mirror symmetry to drop)")
+    if args.basis is not None or args.full_period or args.n_max is not None:
+        raise ValueError(f"--basis={args.basis!r} / --full-period / --n-max={args.n_max!r}: options of --model "
+                         "axisymmetric (the slender model has no axial basis, no mirror symmetry to drop and no "
+                         "radial nodes)")
     m = SlenderModel(mat, args.alpha, prestretch=args.prestretch)
     length = args.length
     if length is None:

@@ -393,7 +393,8 @@ def _adapt(run: Run, y, space_tol, N_max, t, step, remaps: list, larger: bool = 
 
     Only the axial tail drives it: the thread forms along z.  The radial tail (the last Legendre
     coefficients in t) is no error measure at these scales -- measured on the alpha = 50
-    equilibrium: 5e-5 at n = 8 where r_min, r_max are right to 8e-9 -- and n stays as given.
+    equilibrium: 5e-5 at n = 8 where r_min, r_max are right to 8e-9; n is raised, where the
+    user allows it, by :func:`_raise_n` on the J defect instead.
     ``larger``: raise N in any case (a steady state that its rebuilt map does not hold below
     space_tol: each rebuild would otherwise be followed by the same steady state again).
     Otherwise one notch fewer nodes (down to ``N_min``) is tried first and kept if its tail is
@@ -519,6 +520,61 @@ def _refine_elements(run: Run, y, space_tol, N_max, t, step, remaps: list):
     return cur, ycur
 
 
+#: radial nodes added per radial refinement (n = 8 -> 12 -> 16: the defect falls by ~10 per 4
+#: nodes on a smooth state, measured at the alpha = 50 equilibrium: 3.9e-4, 3.4e-5, 3.5e-6)
+N_RADIAL_STEP = 4
+#: reference length left out of the radial criterion next to a clamp (one radius h0): the
+#: clamped corner is a singular point whose defect does not fall with n
+CLAMP_EXCLUSION = 1.0
+#: a radial raise is kept where it lowers the J defect by this factor at least, and a declined
+#: one is tried again when the defect has grown by RADIAL_RETRY since
+RADIAL_GAIN, RADIAL_RETRY = 2.0, 2.0
+
+
+def _radial_defect(run: Run, y) -> dict:
+    """The J defect of the criterion: :func:`incompressibility_defect` away from a clamp."""
+    zmax = run.cell.L / 2 - CLAMP_EXCLUSION if run.ends == "clamp" else None
+    return incompressibility_defect(run.cell, run.dyn.x_of(y), Z_max=zmax)
+
+
+def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list):
+    """Raise the radial nodes n (by N_RADIAL_STEP, up to ``n_max``) while the largest |J - 1|
+    between the collocation points, away from a clamp, exceeds ``J_tol``.  Returns the (possibly
+    new) run and state, or (run, None) if nothing changed.
+
+    The criterion is the incompressibility defect, not the radial tail: at n = 8 on the paper's
+    Fig. 1 domain the healthy runs (alpha = 10 - 100) stay at or below 8e-3 away from the clamp,
+    while the alpha = 500 run reaches 0.17 at the junction of a bead with the thread at t = 332
+    and fails at 2.6; the radial tails of the same states (1e-3 against 3e-3) do not separate
+    them (docs/axisymmetric-dynamics.md).  The defect measures the error across the radius and
+    along the axis together, so a raise is kept only where it lowers the defect by RADIAL_GAIN at
+    least (measured: a defect of 1.2e-7 from the axial grid was 1.2e-7 after n = 8 -> 16); a raise
+    that does not is declined, recorded, and tried again only once the defect has doubled (the
+    threshold is read from ``remaps``, so a restarted run makes the same decisions)."""
+    declined = [r["J_before"]["max"] for r in remaps if r.get("declined")]
+    tol = max(J_tol, RADIAL_RETRY * declined[-1]) if declined else J_tol
+    jd = _radial_defect(run, y)
+    if jd["max"] <= tol or run.n >= n_max:
+        return run, None
+    rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "radial": True, "J_before": jd}
+    cur, ycur = run, y
+    while jd["max"] > J_tol and cur.n < n_max:
+        n = min(cur.n + N_RADIAL_STEP, n_max)
+        new = Run(cur.model, cur.Oh, cur.cell.map, n, cur.N, cur.ends, cur.basis, edges=cur.edges)
+        ynew = _transferred(cur, new, ycur)
+        jnew = None if ynew is None else _radial_defect(new, ynew)
+        if jnew is None or jnew["max"] > jd["max"] / RADIAL_GAIN:
+            break  # not a radial error (or not transferable): the raise would not help
+        cur, ycur, jd = new, ynew, jnew
+    if cur is run:
+        rec.update({"declined": True, "trial": [n, run.N], "J_trial": jnew})
+        remaps.append(rec)
+        return run, None
+    rec.update({"to": [cur.n, cur.N], "J_after": jd, "tails_after": cur.tails(ycur), "map_kept": True})
+    remaps.append(rec)
+    return cur, ycur
+
+
 def _checkpoint_arrays(run, yn, ym1, yJ, tinfo, iinfo):
     return {"y": (yn, "mixed", "current state [u, v, a, p]"),
             "y_prev": (ym1, "mixed", "previous accepted state (BDF2 history)"),
@@ -566,7 +622,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
            amplitude=0.01, mode=1, seed=None, restart=None,
            t_end=np.inf, steady_tol=1e-7, wall_time=None, max_steps=None, output=None, overwrite=False,
            checkpoint_every=100, snapshot_dt=None, rtol=1e-6, atol=1e-9, dt=None, dt0=1e-2, newton_tol=3e-2,
-           space_tol=1e-6, remap_every=1, N_max=256, progress=None) -> AxisymmetricEvolution:
+           space_tol=1e-6, remap_every=1, N_max=256, n_max=None, J_tol=0.1,
+           progress=None) -> AxisymmetricEvolution:
     r"""Integrate the full axisymmetric equations (``equ1``, ``equ2``, ``eq:numstress``, ``stress_bc``,
     ``kin_bc``) in time for any law.
 
@@ -653,6 +710,15 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         a restarted run makes the same decisions).
     N_max : int
         Largest N the adaptivity may reach before a ConvergenceError.
+    n_max, J_tol : int or None, float
+        Radial refinement: where the largest :math:`|J - 1|` between the collocation points
+        (:func:`~capelastic.models.axisymmetric_fields.incompressibility_defect`, a local relative
+        volume error; away from a clamp, within one h0 of which the corner's singular defect
+        does not fall with n) exceeds ``J_tol``, n is raised by 4 up to ``n_max`` (at the tail
+        checks; the state is transferred like an axial refinement and the event recorded in
+        ``remaps`` with ``"radial": True``).  Default n_max = n: off.  The healthy runs of the
+        paper's Fig. 1 stay at or below 8e-3 at n = 8; the thinnest thread (alpha = 500) passes
+        0.1 near t = 330 at the junction of a bead with the thread.
     progress : bool or None
         tqdm progress bar (None: on a terminal and not under CI).
 
@@ -663,8 +729,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         steps, Newton iterations, factorisations, the final grid, ``tails`` (axial and radial, see
         :func:`~capelastic.models.axisymmetric_fields.resolution_tails`) and ``J_defect``, the
         largest :math:`|J - 1|` between the collocation points and where it lies
-        (:func:`~capelastic.models.axisymmetric_fields.incompressibility_defect`): n is not adapted,
-        and these two say whether it sufficed.
+        (:func:`~capelastic.models.axisymmetric_fields.incompressibility_defect`): unless
+        ``n_max`` allows it n is not adapted, and these two say whether it sufficed.
 
     Raises
     ------
@@ -704,6 +770,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                 raise ValueError(f"{name}={val!r}: with basis='elements' the axial grid is K elements of degree "
                                  f"{ELEMENT_DEGREE}, so {name} = K * {ELEMENT_DEGREE} must be a multiple of "
                                  f"{ELEMENT_DEGREE}")
+    n_max = check_integer("n_max", n if n_max is None else n_max, n, "largest radial nodes", 40)
+    J_tol = check_range("J_tol", J_tol, 0.0)
     remap_every = check_integer("remap_every", remap_every, 1, "steps between tail checks")
     checkpoint_every = check_integer("checkpoint_every", checkpoint_every, 1, "steps between checkpoints")
     for name, val in (("rtol", rtol), ("atol", atol), ("dt0", dt0), ("newton_tol", newton_tol),
@@ -724,7 +792,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
     if snapshot_dt is not None:
         check_range("snapshot_dt", snapshot_dt, 0.0)
     settings = {"rtol": float(rtol), "atol": float(atol), "dt_fixed": float(dt or 0.0), "newton_tol": float(newton_tol),
-                "space_tol": float(space_tol), "remap_every": int(remap_every)}
+                "space_tol": float(space_tol), "remap_every": int(remap_every), "n_max": int(n_max),
+                "J_tol": float(J_tol)}
     params = {"alpha": float(model.alpha), "Oh": float(Oh), "length": L, "n": n, "N": N, "boundary": boundary,
               "basis": basis, "symmetric": bool(symmetric)}
 
@@ -843,15 +912,17 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                 d = dyn.diagnostics(yn)
                 tl = run.tails(yn)
                 jd = incompressibility_defect(run.cell, dyn.x_of(yn))
-                # n is not adapted: name the radial tail, the usual suspect when the axial one is
+                # name the radial tail and the J defect, the usual suspects when the axial tail is
                 # within space_tol (alpha = 500 on L = 100 stalled at n = 8 with a radial tail of 3e-3)
                 what = (f"Newton did not converge with the fixed step dt={dt_fixed:.6g}" if dt_fixed > 0 else
                         "step size underflow (Newton / error control)")
+                radial = ("which is not adapted: if it is large, raise n (or allow n_max > n)" if n_max == n else
+                          f"adapted up to n_max={n_max} where J_tol={J_tol:.2g} is exceeded")
                 raise ConvergenceError(
                     f"full time stepping failed at t={tinfo[0]:.6g}: {what}; the state may have left the "
                     f"material's domain or the grid is too coarse (axial tail "
                     f"{tl['axial']:.2g} against space_tol={float(space_tol):.2g}; radial tail {tl['radial']:.2g} at "
-                    f"n={run.n}, which is not adapted: if it is large, raise n; |J - 1| between the collocation "
+                    f"n={run.n}, {radial}; |J - 1| between the collocation "
                     f"points up to {jd['max']:.2g} at R={jd['R']:.3g}, Z={jd['Z']:.6g})",
                     {"t": float(tinfo[0]), "dt": float(tinfo[2]), "steps": int(iinfo[1]), "rejected": int(iinfo[2]),
                      "r_min": float(d[5]), "grid": [run.n, run.N], "tails": tl, "J_defect": jd})
@@ -861,8 +932,11 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
             if status in (1, 2) or (int(iinfo[1]) % remap_every == 0 and m):
                 # the final state too: a run never returns a state whose tail exceeds space_tol
                 # (a steady state found on a grid that no longer resolves it goes on, rebuilt)
-                new, ynew = _adapt(run, yn, float(space_tol), N_max, tinfo[0], iinfo[1], remaps,
-                                   larger=status == 2 and steady_rebuilds >= 2, N_min=N)
+                rad, yrad = _raise_n(run, yn, J_tol, n_max, tinfo[0], iinfo[1], remaps)
+                new, ynew = _adapt(rad, yn if yrad is None else yrad, float(space_tol), N_max, tinfo[0], iinfo[1],
+                                   remaps, larger=status == 2 and steady_rebuilds >= 2, N_min=N)
+                if ynew is None and yrad is not None:
+                    new, ynew = rad, yrad
                 steady_rebuilds = steady_rebuilds + 1 if (status == 2 and ynew is not None) else 0
                 if ynew is not None:
                     run = new
