@@ -397,25 +397,33 @@ def test_radial_refinement_raises_n_where_it_lowers_the_J_defect(nh10, tmp_path)
     """n_max > n: where the J defect away from the clamp exceeds J_tol, n is raised by 4 -- kept
     only where that lowers the defect by 2x at least (the defect also holds the axial error, which
     more radial nodes cannot lower), a declined raise tried again only once the defect has
-    doubled.  From n = 4 on the paper's domain (L = 20, alpha = 10): the volume to rounding and
-    the energy decay through the raise, the final grid n = 8, and a run resumed from a checkpoint
-    before the raise makes the same decisions, bit for bit."""
+    doubled.  From n = 4 on the paper's domain (L = 20, alpha = 10, n_max = 12): two raises
+    declined, one kept (4 -> 8), the next (8 -> 12) declined in the same event; the volume to
+    rounding and the energy decay through the raise, and a run resumed from a checkpoint before
+    the raise makes the same decisions, bit for bit."""
     kw = dict(Oh=1.0, length=20.0, boundary="paper", basis="elements", n=4, N=32, amplitude=0.05, mode=None, seed=1,
-              space_tol=1e-5, rtol=1e-3, t_end=40.0, steady_tol=0.0, n_max=8, J_tol=1e-6, checkpoint_every=5)
+              space_tol=1e-5, rtol=1e-3, t_end=40.0, steady_tol=0.0, n_max=12, J_tol=1e-6, checkpoint_every=5)
     r = nh10.evolve(output=tmp_path / "full.h5", **kw)
     radial = [e for e in r.remaps if e.get("radial")]
-    kept = [e for e in radial if not e.get("declined")]
-    assert len(kept) == 1 and kept[0]["from"][0] == 4 and kept[0]["to"][0] == 8 and r.stats["final_grid"][0] == 8
-    assert kept[0]["J_before"]["max"] > 1e-6 and kept[0]["J_after"]["max"] < kept[0]["J_before"]["max"] / 2
-    tried = [e["J_before"]["max"] for e in radial]
-    assert all(b > 2 * a for a, b in zip(tried, tried[1:])), tried  # a declined raise: retried at twice the defect
-    for e in radial[:-1]:
+    kept = [i for i, e in enumerate(radial) if not e.get("declined")]
+    assert len(kept) == 1 and r.stats["final_grid"][0] == 8
+    i = kept[0]
+    k = radial[i]
+    assert k["from"][0] == 4 and k["to"][0] == 8 and k["J_before"]["max"] > 1e-6
+    assert k["J_after"]["max"] < k["J_before"]["max"] / 2
+    tried = [e["J_before"]["max"] for e in radial[: i + 1]]
+    assert i >= 1 and all(b > 2 * a for a, b in zip(tried, tried[1:])), tried  # retried at twice the defect
+    for e in radial[:i]:
         assert e["declined"] and e["J_trial"]["max"] > e["J_before"]["max"] / 2 and e["trial"][0] == 8
+    # the next raise, tried in the same event from the kept state, declined
+    nxt = radial[i + 1]
+    assert nxt["declined"] and nxt["t"] == k["t"] and nxt["from"][0] == 8 and nxt["trial"][0] == 12
+    assert nxt["J_before"] == k["J_after"] and nxt["J_trial"]["max"] > nxt["J_before"]["max"] / 2
     assert np.abs(r.volume / r.volume[0] - 1).max() < 1e-12
     E = r.energy
     assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max()) and E[-1] < E[0]
     part = tmp_path / "part.h5"
-    nh10.evolve(output=part, max_steps=kept[0]["step"] - 3, **kw)
+    nh10.evolve(output=part, max_steps=k["step"] - 3, **kw)
     assert ce.read_result(part).stats["final_grid"][0] == 4
     res = nh10.evolve(output=part, restart=part, **kw)
     assert res.remaps == r.remaps and np.array_equal(res.h, r.h) and np.array_equal(res.t, r.t)

@@ -549,10 +549,15 @@ def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list):
     them (docs/axisymmetric-dynamics.md).  The defect measures the error across the radius and
     along the axis together, so a raise is kept only where it lowers the defect by RADIAL_GAIN at
     least (measured: a defect of 1.2e-7 from the axial grid was 1.2e-7 after n = 8 -> 16); a raise
-    that does not is declined, recorded, and tried again only once the defect has doubled (the
-    threshold is read from ``remaps``, so a restarted run makes the same decisions)."""
-    declined = [r["J_before"]["max"] for r in remaps if r.get("declined")]
-    tol = max(J_tol, RADIAL_RETRY * declined[-1]) if declined else J_tol
+    that does not is declined, recorded, and tried again only once the defect has doubled since
+    the last declined trial (a kept raise resets that; the threshold is read from ``remaps``, so
+    a restarted run makes the same decisions)."""
+    tol = J_tol
+    for r in reversed(remaps):  # the last declined raise since the last kept one sets the threshold
+        if r.get("radial"):
+            if r.get("declined"):
+                tol = max(J_tol, RADIAL_RETRY * r["J_before"]["max"])
+            break
     jd = _radial_defect(run, y)
     if jd["max"] <= tol or run.n >= n_max:
         return run, None
@@ -572,6 +577,9 @@ def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list):
         return run, None
     rec.update({"to": [cur.n, cur.N], "J_after": jd, "tails_after": cur.tails(ycur), "map_kept": True})
     remaps.append(rec)
+    if jd["max"] > J_tol and cur.n < n_max:  # kept a raise, declined the next one: record that too
+        remaps.append({"t": float(t), "step": int(step), "from": [cur.n, cur.N], "radial": True, "J_before": jd,
+                       "declined": True, "trial": [n, cur.N], "J_trial": jnew})
     return cur, ycur
 
 
@@ -717,7 +725,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         does not fall with n) exceeds ``J_tol``, n is raised by 4 up to ``n_max`` (at the tail
         checks; the state is transferred like an axial refinement and the event recorded in
         ``remaps`` with ``"radial": True``).  Default n_max = n: off.  The healthy runs of the
-        paper's Fig. 1 stay at or below 8e-3 at n = 8; the thinnest thread (alpha = 500) passes
+        paper's Fig. 1 stay at or below 8e-3 at n = 8 at t = 500; the thinnest thread (alpha = 500) passes
         0.1 near t = 330 at the junction of a bead with the thread.
     progress : bool or None
         tqdm progress bar (None: on a terminal and not under CI).
