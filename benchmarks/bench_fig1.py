@@ -1,6 +1,7 @@
 """Benchmark: the paper's Fig. 1 run with the full dynamics (issue 10's goal: <= 10 min on 2 cores).
 
 Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_fig1.py [--alpha 50] [--wall-time 600]
+      [--n-max 16] [--J-tol 0.1]   (radial refinement, off by default: n stays 8)
 
 Case: neo-Hookean, alpha = 50, Oh = 1, the paper's domain -L..L with L = 100 (symmetry at z = 0, no
 slip and h = h0 at z = +-L), a random 1 % start (seed 1), on spectral elements (``basis="elements"``,
@@ -48,7 +49,7 @@ def _groups(stats):
     return out
 
 
-def main(alpha=50.0, wall_time=600.0, steady_tol=1e-6, t_end=500.0):
+def main(alpha=50.0, wall_time=600.0, steady_tol=1e-6, t_end=500.0, n_max=8, J_tol=0.1):
     m = ce.AxisymmetricModel(ce.NeoHookean(), alpha)
     m.evolve(Oh=1.0, length=12.0, boundary="paper", basis="elements", n=8, N=32, mode=2, t_end=0.5)  # warm kernels
     prof = cProfile.Profile()
@@ -56,7 +57,7 @@ def main(alpha=50.0, wall_time=600.0, steady_tol=1e-6, t_end=500.0):
     prof.enable()
     r = m.evolve(Oh=1.0, length=100.0, boundary="paper", basis="elements", n=8, N=400, amplitude=0.01, mode=None,
                  seed=1, space_tol=1e-5, rtol=1e-3, t_end=t_end, steady_tol=steady_tol, N_max=16384,
-                 wall_time=wall_time, progress=False)
+                 wall_time=wall_time, n_max=n_max, J_tol=J_tol, progress=False)
     prof.disable()
     wall = time.perf_counter() - t0
     st = r.stats
@@ -67,6 +68,11 @@ def main(alpha=50.0, wall_time=600.0, steady_tol=1e-6, t_end=500.0):
           f"{st['rejected']} rejected; {st['newton']} Newton iterations, {st['factorisations']} factorisations; "
           f"{wall / max(steps, 1):.2f} s per step; {len(r.remaps)} refinements "
           f"({sum(x.get('split', 0) for x in r.remaps)} elements halved)")
+    raised = [x for x in r.remaps if x.get("radial") and not x.get("declined")]
+    if n_max > 8:
+        print(f"radial refinement (n_max {n_max}, J_tol {J_tol:g}): " + (", ".join(
+            f"n {x['from'][0]} -> {x['to'][0]} at t = {x['t']:.4g} (J defect {x['J_before']['max']:.2g} -> "
+            f"{x['J_after']['max']:.2g})" for x in raised) or "none") + f"; final J defect {st['J_defect']['max']:.2g}")
     print(f"thread r_min = {r.final_r_min:.6f}, bead r_max = {r.final_r_max:.6f}, max speed {r.vmax[-1]:.2e}, "
           f"error estimate {r.error_estimate:.1e} (space_tol 1e-5), volume drift "
           f"{np.abs(r.volume - 200.0).max():.1e}")
@@ -86,4 +92,5 @@ def main(alpha=50.0, wall_time=600.0, steady_tol=1e-6, t_end=500.0):
 if __name__ == "__main__":
     opt = dict(zip(sys.argv[1:], sys.argv[2:]))
     main(alpha=float(opt.get("--alpha", 50.0)), wall_time=float(opt.get("--wall-time", 600.0)),
-         steady_tol=float(opt.get("--steady-tol", 1e-6)), t_end=float(opt.get("--t-end", 500.0)))
+         steady_tol=float(opt.get("--steady-tol", 1e-6)), t_end=float(opt.get("--t-end", 500.0)),
+         n_max=int(opt.get("--n-max", 8)), J_tol=float(opt.get("--J-tol", 0.1)))

@@ -422,11 +422,13 @@ def test_radial_refinement_raises_n_where_it_lowers_the_J_defect(nh10, tmp_path)
     assert np.abs(r.volume / r.volume[0] - 1).max() < 1e-12
     E = r.energy
     assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max()) and E[-1] < E[0]
-    part = tmp_path / "part.h5"
-    nh10.evolve(output=part, max_steps=k["step"] - 3, **kw)
-    assert ce.read_result(part).stats["final_grid"][0] == 4
-    res = nh10.evolve(output=part, restart=part, **kw)
-    assert res.remaps == r.remaps and np.array_equal(res.h, r.h) and np.array_equal(res.t, r.t)
+    assert all(e["J_before"]["Z"] <= 19.0 for e in radial)  # the clamped corner (Z = 20) left out
+    for stop, n_there in ((k["step"] - 3, 4), (k["step"] + 3, 8)):  # resumed before and after the raise
+        part = tmp_path / f"part{stop}.h5"
+        nh10.evolve(output=part, max_steps=stop, **kw)
+        assert ce.read_result(part).stats["final_grid"][0] == n_there
+        res = nh10.evolve(output=part, restart=part, **kw)
+        assert res.remaps == r.remaps and np.array_equal(res.h, r.h) and np.array_equal(res.t, r.t)
 
 
 def test_grid_names_of_the_issue_are_the_same_parameters(nh10):
@@ -471,6 +473,9 @@ def test_cli_evolve_axisymmetric(tmp_path, capsys):
     assert main(argv[:-3] + ["--n-max", "10", "--J-tol", "0.05", "-o", str(tmp_path / "r.h5"), "--json"]) == 0
     with h5py.File(tmp_path / "r.h5", "r") as f:
         assert f.attrs["n_max"] == 10 and f.attrs["J_tol"] == 0.05
+    capsys.readouterr()
+    assert main(argv[:-3] + ["--J-tol", "0.05", "-o", str(tmp_path / "j.h5")]) == 2
+    assert "--J-tol=0.05 needs --n-max" in capsys.readouterr().err
 
 
 def test_damaged_evolution_files_are_refused(nh10, tmp_path):

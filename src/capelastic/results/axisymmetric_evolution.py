@@ -43,7 +43,10 @@ class AxisymmetricEvolution(Result):
         The tail the run was asked to keep (``space_tol``): above it the map is rebuilt on the
         current shape and, if that is not enough, N is raised.
     remaps : list of dict
-        Every rebuild of the axial map: time, step, (n, N), tails before and after.
+        Every grid event: time, step, (n, N) before and after, tails.  Axial: a rebuild of the
+        map or (spectral elements) elements halved / merged.  Radial (``"radial": True``, with
+        ``n_max``): n raised, with the J defect before and after, or a raise declined
+        (``"declined": True``, the trial's defect).
     status : str
         Why the run stopped: "t_end", "steady", "wall_time", "max_steps", or "failed" (read back
         from the file of a run whose step failed with a ConvergenceError: the state is the last

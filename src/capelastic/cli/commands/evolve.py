@@ -22,7 +22,7 @@ def add_arguments(p):
                    "(default 1e-6)")
     p.add_argument("--n-max", type=int, default=None, help="axisymmetric: largest radial nodes; n is raised by 4 "
                    "where the J defect exceeds --J-tol (default: n, not adapted)")
-    p.add_argument("--J-tol", type=float, default=0.1, help="axisymmetric: largest |J - 1| between the collocation "
+    p.add_argument("--J-tol", type=float, default=None, help="axisymmetric: largest |J - 1| between the collocation "
                    "points before n is raised (default 0.1; with --n-max)")
     p.add_argument("--boundary", choices=["periodic", "paper"], default="periodic",
                    help="periodic cell (default) or the paper's Fig. 1 domain -L..L, clamped at z = +-L")
@@ -62,22 +62,25 @@ def run(args):
     if args.model == "axisymmetric":
         if args.prestretch != 1.0:
             raise ValueError(f"--prestretch={args.prestretch!r}: the full axisymmetric model has no pre-stretch")
+        if args.J_tol is not None and args.n_max is None:
+            raise ValueError(f"--J-tol={args.J_tol!r} needs --n-max (the radial refinement is off without it)")
         m = AxisymmetricModel(mat, args.alpha)
         length = args.length if args.length is not None else m.fastest_mode(args.Oh).wavelength
         r = m.evolve(Oh=args.Oh, length=length, n=8 if args.n is None else args.n, N=args.N, space_tol=args.space_tol,
-                     n_max=args.n_max, J_tol=args.J_tol,
+                     n_max=args.n_max, J_tol=0.1 if args.J_tol is None else args.J_tol,
                      boundary=args.boundary, basis=args.basis, symmetric=not args.full_period,
                      steady_tol=1e-7 if args.steady_tol is None else args.steady_tol,
                      checkpoint_every=100 if args.checkpoint_every is None else args.checkpoint_every, **common)
         d = r.to_dict()
         text = (f"{d['status']} at t = {d['t']:.6g} after {d['accepted']} steps ({d['wall_s']:.3g} s), grid "
-                f"(n, N) = {tuple(d['final_grid'])}, {d['remaps']} map rebuilds\n"
+                f"(n, N) = {tuple(d['final_grid'])}, {d['remaps']} grid events\n"
                 f"r_min = {d['r_min']:.10g}, r_max = {d['r_max']:.10g} (axial tail {d['error_estimate']:.2g}), "
                 f"energy = {d['energy']:.10g}, volume drift = {d['volume_drift']:.3g}\noutput: {d['path']}")
         emit(args, d, text)
         return 0
-    if args.basis is not None or args.full_period or args.n_max is not None:
-        raise ValueError(f"--basis={args.basis!r} / --full-period / --n-max={args.n_max!r}: options of --model "
+    if args.basis is not None or args.full_period or args.n_max is not None or args.J_tol is not None:
+        raise ValueError(f"--basis={args.basis!r} / --full-period / --n-max={args.n_max!r} / --J-tol="
+                         f"{args.J_tol!r}: options of --model "
                          "axisymmetric (the slender model has no axial basis, no mirror symmetry to drop and no "
                          "radial nodes)")
     m = SlenderModel(mat, args.alpha, prestretch=args.prestretch)

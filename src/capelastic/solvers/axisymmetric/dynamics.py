@@ -532,54 +532,63 @@ RADIAL_GAIN, RADIAL_RETRY = 2.0, 2.0
 
 
 def _radial_defect(run: Run, y) -> dict:
-    """The J defect of the criterion: :func:`incompressibility_defect` away from a clamp."""
-    zmax = run.cell.L / 2 - CLAMP_EXCLUSION if run.ends == "clamp" else None
+    """The J defect of the criterion: :func:`incompressibility_defect` away from a clamp (by one
+    h0, or a quarter of a shorter cell)."""
+    Ze = run.cell.Z_end
+    zmax = Ze - min(CLAMP_EXCLUSION, Ze / 4) if run.ends == "clamp" else None
     return incompressibility_defect(run.cell, run.dyn.x_of(y), Z_max=zmax)
 
 
-def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list):
+def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list, out: list):
     """Raise the radial nodes n (by N_RADIAL_STEP, up to ``n_max``) while the largest |J - 1|
     between the collocation points, away from a clamp, exceeds ``J_tol``.  Returns the (possibly
-    new) run and state, or (run, None) if nothing changed.
+    new) run and state, or (run, None) if nothing changed; its records go to ``out`` (the caller
+    adds them to ``remaps`` once the whole event has succeeded: a failed run's file must not
+    record a raise its checkpoint does not hold).
 
     The criterion is the incompressibility defect, not the radial tail: at n = 8 on the paper's
-    Fig. 1 domain the healthy runs (alpha = 10 - 100) stay at or below 8e-3 away from the clamp,
+    Fig. 1 domain the healthy runs (alpha = 10 - 100) end at or below 8e-3 away from the clamp
+    at t = 500 (their transients were not measured),
     while the alpha = 500 run reaches 0.17 at the junction of a bead with the thread at t = 332
     and fails at 2.6; the radial tails of the same states (1e-3 against 3e-3) do not separate
     them (docs/axisymmetric-dynamics.md).  The defect measures the error across the radius and
     along the axis together, so a raise is kept only where it lowers the defect by RADIAL_GAIN at
     least (measured: a defect of 1.2e-7 from the axial grid was 1.2e-7 after n = 8 -> 16); a raise
     that does not is declined, recorded, and tried again only once the defect has doubled since
-    the last declined trial (a kept raise resets that; the threshold is read from ``remaps``, so
-    a restarted run makes the same decisions)."""
+    the last declined trial.  A kept raise or an axial refinement since (which changes the axial
+    part of the defect) resets that; the threshold is read from ``remaps``, so a restarted run
+    makes the same decisions.  Called after the axial refinement of the same event, so that a
+    trial is judged on a state whose axial tail is within space_tol."""
+    if run.n >= n_max:
+        return run, None  # off (the default) or at n_max: no defect to evaluate
     tol = J_tol
-    for r in reversed(remaps):  # the last declined raise since the last kept one sets the threshold
-        if r.get("radial"):
-            if r.get("declined"):
-                tol = max(J_tol, RADIAL_RETRY * r["J_before"]["max"])
-            break
+    if remaps and remaps[-1].get("declined"):  # the last event a declined raise: retry at twice its defect
+        tol = RADIAL_RETRY * remaps[-1]["J_before"]["max"]
     jd = _radial_defect(run, y)
-    if jd["max"] <= tol or run.n >= n_max:
+    if not jd["max"] > tol:  # (a NaN defect is no reason to refine)
         return run, None
     rec = {"t": float(t), "step": int(step), "from": [run.n, run.N], "radial": True, "J_before": jd}
     cur, ycur = run, y
     while jd["max"] > J_tol and cur.n < n_max:
         n = min(cur.n + N_RADIAL_STEP, n_max)
-        new = Run(cur.model, cur.Oh, cur.cell.map, n, cur.N, cur.ends, cur.basis, edges=cur.edges)
-        ynew = _transferred(cur, new, ycur)
+        try:
+            new = Run(cur.model, cur.Oh, cur.cell.map, n, cur.N, cur.ends, cur.basis, edges=cur.edges)
+        except ValueError:
+            new = None
+        ynew = None if new is None else _transferred(cur, new, ycur)
         jnew = None if ynew is None else _radial_defect(new, ynew)
         if jnew is None or jnew["max"] > jd["max"] / RADIAL_GAIN:
             break  # not a radial error (or not transferable): the raise would not help
         cur, ycur, jd = new, ynew, jnew
     if cur is run:
         rec.update({"declined": True, "trial": [n, run.N], "J_trial": jnew})
-        remaps.append(rec)
+        out.append(rec)
         return run, None
     rec.update({"to": [cur.n, cur.N], "J_after": jd, "tails_after": cur.tails(ycur), "map_kept": True})
-    remaps.append(rec)
+    out.append(rec)
     if jd["max"] > J_tol and cur.n < n_max:  # kept a raise, declined the next one: record that too
-        remaps.append({"t": float(t), "step": int(step), "from": [cur.n, cur.N], "radial": True, "J_before": jd,
-                       "declined": True, "trial": [n, cur.N], "J_trial": jnew})
+        out.append({"t": float(t), "step": int(step), "from": [cur.n, cur.N], "radial": True, "J_before": jd,
+                    "declined": True, "trial": [n, cur.N], "J_trial": jnew})
     return cur, ycur
 
 
@@ -646,7 +655,7 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         Period L (units :math:`h_0`).
     n, N : int
         Radial nodes (>= 4, default 8) and initial axial nodes (>= 16, default 32) of the half
-        cell; N grows when the axial tail demands it.
+        cell; N grows when the axial tail demands it, n where ``n_max`` allows it (below).
     n_r, n_z : int, optional
         The same as ``n`` and ``N`` (the names of the paper's grid, radial x axial points).
     boundary : {"periodic", "paper"}
@@ -725,8 +734,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         does not fall with n) exceeds ``J_tol``, n is raised by 4 up to ``n_max`` (at the tail
         checks; the state is transferred like an axial refinement and the event recorded in
         ``remaps`` with ``"radial": True``).  Default n_max = n: off.  The healthy runs of the
-        paper's Fig. 1 stay at or below 8e-3 at n = 8 at t = 500; the thinnest thread (alpha = 500) passes
-        0.1 near t = 330 at the junction of a bead with the thread.
+        paper's Fig. 1 end at or below 8e-3 at n = 8 at t = 500; the thinnest thread (alpha = 500)
+        passes 0.1 between t = 301 (0.077) and 316 (0.11).
     progress : bool or None
         tqdm progress bar (None: on a terminal and not under CI).
 
@@ -940,12 +949,16 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
             if status in (1, 2) or (int(iinfo[1]) % remap_every == 0 and m):
                 # the final state too: a run never returns a state whose tail exceeds space_tol
                 # (a steady state found on a grid that no longer resolves it goes on, rebuilt)
-                rad, yrad = _raise_n(run, yn, J_tol, n_max, tinfo[0], iinfo[1], remaps)
-                new, ynew = _adapt(rad, yn if yrad is None else yrad, float(space_tol), N_max, tinfo[0], iinfo[1],
-                                   remaps, larger=status == 2 and steady_rebuilds >= 2, N_min=N)
-                if ynew is None and yrad is not None:
-                    new, ynew = rad, yrad
+                new, ynew = _adapt(run, yn, float(space_tol), N_max, tinfo[0], iinfo[1], remaps,
+                                   larger=status == 2 and steady_rebuilds >= 2, N_min=N)
                 steady_rebuilds = steady_rebuilds + 1 if (status == 2 and ynew is not None) else 0
+                # then the radial resolution, on the axially refined state
+                radial: list = []
+                rad, yrad = _raise_n(new if ynew is not None else run, yn if ynew is None else ynew, J_tol, n_max,
+                                     tinfo[0], iinfo[1], remaps, radial)
+                remaps.extend(radial)
+                if yrad is not None:
+                    new, ynew = rad, yrad
                 if ynew is not None:
                     run = new
                     yn = ynew
