@@ -539,12 +539,12 @@ def _radial_defect(run: Run, y) -> dict:
     return incompressibility_defect(run.cell, run.dyn.x_of(y), Z_max=zmax)
 
 
-def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list, out: list):
+def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list):
     """Raise the radial nodes n (by N_RADIAL_STEP, up to ``n_max``) while the largest |J - 1|
     between the collocation points, away from a clamp, exceeds ``J_tol``.  Returns the (possibly
-    new) run and state, or (run, None) if nothing changed; its records go to ``out`` (the caller
-    adds them to ``remaps`` once the whole event has succeeded: a failed run's file must not
-    record a raise its checkpoint does not hold).
+    new) run and state, or (run, None) if nothing changed; it never raises (a trial that cannot
+    be built or transferred is declined), so its records in ``remaps`` always describe the state
+    the run goes on with -- also in the file of a run that fails later.
 
     The criterion is the incompressibility defect, not the radial tail: at n = 8 on the paper's
     Fig. 1 domain the healthy runs (alpha = 10 - 100) end at or below 8e-3 away from the clamp
@@ -582,12 +582,12 @@ def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list, out: list):
         cur, ycur, jd = new, ynew, jnew
     if cur is run:
         rec.update({"declined": True, "trial": [n, run.N], "J_trial": jnew})
-        out.append(rec)
+        remaps.append(rec)
         return run, None
     rec.update({"to": [cur.n, cur.N], "J_after": jd, "tails_after": cur.tails(ycur), "map_kept": True})
-    out.append(rec)
+    remaps.append(rec)
     if jd["max"] > J_tol and cur.n < n_max:  # kept a raise, declined the next one: record that too
-        out.append({"t": float(t), "step": int(step), "from": [cur.n, cur.N], "radial": True, "J_before": jd,
+        remaps.append({"t": float(t), "step": int(step), "from": [cur.n, cur.N], "radial": True, "J_before": jd,
                     "declined": True, "trial": [n, cur.N], "J_trial": jnew})
     return cur, ycur
 
@@ -953,10 +953,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                                    larger=status == 2 and steady_rebuilds >= 2, N_min=N)
                 steady_rebuilds = steady_rebuilds + 1 if (status == 2 and ynew is not None) else 0
                 # then the radial resolution, on the axially refined state
-                radial: list = []
                 rad, yrad = _raise_n(new if ynew is not None else run, yn if ynew is None else ynew, J_tol, n_max,
-                                     tinfo[0], iinfo[1], remaps, radial)
-                remaps.extend(radial)
+                                     tinfo[0], iinfo[1], remaps)
                 if yrad is not None:
                     new, ynew = rad, yrad
                 if ynew is not None:
