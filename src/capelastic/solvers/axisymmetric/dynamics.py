@@ -548,7 +548,7 @@ def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list):
 
     The criterion is the incompressibility defect, not the radial tail: at n = 8 on the paper's
     Fig. 1 domain the healthy runs (alpha = 10 - 100) end at or below 8e-3 away from the clamp
-    at t = 500 (their transients were not measured),
+    at t = 500 (and alpha = 50 stays below 0.1 at every step),
     while the alpha = 500 run reaches 0.17 at the junction of a bead with the thread at t = 332
     and fails at 2.6; the radial tails of the same states (1e-3 against 3e-3) do not separate
     them (docs/axisymmetric-dynamics.md).  The defect measures the error across the radius and
