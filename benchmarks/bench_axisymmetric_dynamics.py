@@ -29,7 +29,9 @@ of mode 2, to t = 30 with a fixed step 0.1: a transient, the clamp loaded): the 
 r_max against a fixed uniform-map run at N = 160, for the adaptive run (``space_tol``) and for fixed uniform maps,
 on the global Lobatto basis and on spectral elements (``basis="elements"``: degree 8, graded at the clamp,
 refined locally).  Then a start without mirror symmetry on a whole period (``symmetric=False``,
-alpha = 10, to rest): maps rebuilt on the whole period against a fixed uniform map.  Last, the cost
+alpha = 10, to rest): maps rebuilt on the whole period, and periodic spectral elements (the uniform
+map kept, elements refined locally), against a fixed uniform map (the longer whole-period threads at
+alpha = 50: benchmarks/bench_whole_period.py).  Last, the cost
 of one Newton matrix (assembly + LU) against the number of unknowns:
 dense LAPACK on the global basis, sparse SuperLU on the elements -- what decides whether the
 paper's L = 100 is reachable (its run: benchmarks/bench_fig1.py).
@@ -198,12 +200,14 @@ def whole_period(quick=False):
     print(f"{'method':12s} {'settings':26s} {'time s':>8s} {'error':>9s} {'steps':>6s} {'final (n, N)':>12s} "
           f"{'rebuilds':>8s}")
     cases = [("capelastic", dict(N=32, space_tol=1e-5)), ("capelastic", dict(N=32, space_tol=1e-6)),
+             ("elements", dict(N=32, space_tol=1e-5, basis="elements")),
+             ("elements", dict(N=32, space_tol=1e-6, basis="elements")),
              ("uniform map", dict(N=192, space_tol=1.0, wall_time=BASELINE_WALL))]
     if not quick:
         cases.insert(2, ("uniform map", dict(N=128, space_tol=1.0, wall_time=BASELINE_WALL)))
     for name, c in cases:
-        label = ", ".join(f"{k}={v:g}" for k, v in c.items() if k != "wall_time")
-        r, wall = _timed_evolve(m, name, label, N_max=512, **c, **kw)
+        label = ", ".join(f"{k}={v:g}" for k, v in c.items() if k not in ("wall_time", "basis"))
+        r, wall = _timed_evolve(m, name, label, N_max=1024 if c.get("basis") == "elements" else 512, **c, **kw)
         if r is None:
             continue
         err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))

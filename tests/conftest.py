@@ -50,3 +50,19 @@ def interrupt_step(monkeypatch):
         raise KeyboardInterrupt
 
     return lambda name, k: _on_kth_call(monkeypatch, name, k, interrupt)
+
+
+@pytest.fixture
+def momentum_log(monkeypatch):
+    """A list that receives the total axial momentum of the state each time the full-dynamics
+    driver checks its tails (every accepted step): a spy on ``Run.tails``, removed at teardown."""
+    from capelastic.solvers.axisymmetric import dynamics as D
+
+    log, real = [], D.Run.tails
+
+    def spy(self, y):
+        log.append(self.dyn.axial_momentum(y))
+        return real(self, y)
+
+    monkeypatch.setattr(D.Run, "tails", spy)
+    return log

@@ -468,6 +468,9 @@ def test_cli_evolve_axisymmetric(tmp_path, capsys):
     assert ce.read_result(tmp_path / "p.h5").params["boundary"] == "paper"
     assert main(argv[:-3] + ["--full-period", "-o", str(tmp_path / "f.h5"), "--json"]) == 0
     assert ce.read_result(tmp_path / "f.h5").params["symmetric"] is False
+    assert main(argv[:-3] + ["--full-period", "--basis", "elements", "-o", str(tmp_path / "e.h5"), "--json"]) == 0
+    back = ce.read_result(tmp_path / "e.h5")
+    assert back.params["symmetric"] is False and back.params["basis"] == "elements"
     import h5py
 
     assert main(argv[:-3] + ["--n-max", "10", "--J-tol", "0.05", "-o", str(tmp_path / "r.h5"), "--json"]) == 0
@@ -776,23 +779,14 @@ def test_full_period_symmetric_start_equals_the_half_cell_and_stays_symmetric(nh
     assert np.abs(full.volume - 14.0).max() < 1e-12 * 14.0
 
 
-def test_full_period_random_start_conserves_momentum(nh10, monkeypatch, tmp_path):
+def test_full_period_random_start_conserves_momentum(nh10, momentum_log, tmp_path):
     """A random start without mirror symmetry (random phases): the axial momentum stays zero to
     rounding at every step (it is not zero by construction here), the volume stays L, the energy
     decays, and the state is really not symmetric; the map is rebuilt on the non-symmetric surface
     (a whole-period map) and the run resumes bit for bit through those rebuilds."""
-    from capelastic.solvers.axisymmetric import dynamics as D
-
-    mom = []
-    orig = D.Run.tails
-
-    def spy(self, y):
-        mom.append(self.dyn.axial_momentum(y))
-        return orig(self, y)
-
-    monkeypatch.setattr(D.Run, "tails", spy)
     r = nh10.evolve(symmetric=False, output=tmp_path / "full.h5",
                     **dict(_FULL_KW, mode=None, seed=4, amplitude=0.2, t_end=10.0, space_tol=1e-6))
+    mom = list(momentum_log)
     assert len(mom) > 100 and np.abs(mom).max() < 1e-12
     assert np.abs(r.volume - 14.0).max() < 1e-12 * 14.0
     E = r.energy
@@ -823,7 +817,7 @@ def test_full_period_bad_input(nh10, kw, match):
 
 
 @pytest.mark.parametrize("ends, basis", [("mirror", "fourier"), ("none", "fourier"), ("clamp", "lobatto"),
-                                         ("clamp", "elements")])
+                                         ("clamp", "elements"), ("none", "elements")])
 def test_constraint_rows_and_their_jacobian_alone_equal_those_of_the_full_residual(ends, basis):
     # the projections onto J = 1 evaluate the constraint rows alone; they must be the residual's
     # rows exactly (same operations), on every axial basis, at a deformed state

@@ -89,6 +89,38 @@ def test_discrete_map_and_pressure_modes():
     assert g.top_modes(2 * (g.p + 1)).sum() == 4  # the two highest degrees of each element
 
 
+def test_whole_period_grid_wraps_and_converges_at_order_p_plus_1():
+    """right="none": s in [0, 2 pi], node N is node 0 (every node one b and one w unknown); the
+    interpolant of a periodic function is continuous through s = 0 = 2 pi, converges at order
+    p + 1 (its derivative at p), and the composite Lobatto rule integrates it spectrally."""
+    from scipy.special import i0
+
+    f = lambda s: np.exp(np.sin(s)) + np.cos(3 * s)  # noqa: E731
+    df = lambda s: np.cos(s) * np.exp(np.sin(s)) - 3 * np.sin(3 * s)  # noqa: E731
+    ss = np.linspace(0.0, 2 * np.pi, 3001)
+    errs, derrs, Ks = [], [], []
+    for N in (32, 64, 128):
+        g = ElementGrid(N, "none")
+        assert g.span == 2 * np.pi and g.s[-1] == 2 * np.pi and g.clamped is None and g.layers == 0
+        assert len(g.even_nodes) == len(g.odd_nodes) == N and g.Ie.shape == g.Eo.shape == (g.nq, N)
+        assert g.weights.sum() == pytest.approx(2 * np.pi, rel=1e-15)
+        c = g.even_series(f(g.s[g.even_nodes]))
+        # the wrap: the last point of the last element is the first node's value
+        vals = g.full_even(f(g.s[g.even_nodes]))
+        assert vals[-1] == vals[0]
+        assert np.abs(g.De @ np.ones(N)).max() < 1e-11  # a translation has no derivative
+        errs.append(np.abs(g.eval_even(c, ss) - f(ss)).max())
+        derrs.append(np.abs(g.eval_even(c, ss, 1) - df(ss)).max())
+        Ks.append(g.K)
+        # int_0^2pi exp(sin s) ds = 2 pi I0(1); the cosine integrates to zero
+        assert abs(np.sum(g.weights * f(g.s)) - 2 * np.pi * i0(1.0)) < [1e-6, 1e-10, 1e-13][len(Ks) - 1]
+    order = -np.polyfit(np.log(Ks), np.log(errs), 1)[0]
+    dorder = -np.polyfit(np.log(Ks), np.log(derrs), 1)[0]
+    assert order > 8.0 and dorder > 7.0
+    with pytest.raises(ValueError, match="0 to 6.28"):
+        ElementGrid(16, "none", edges=[0.0, 1.0, np.pi])
+
+
 @pytest.mark.parametrize("kw,match", [(dict(N=20), "multiple"), (dict(N=4), "multiple"), (dict(N=64, p=2), "p=2"),
                                       (dict(N=64, right="open"), "right"), (dict(N=64, layers=8), "layers"),
                                       (dict(N=64, ratio=1.5), "ratio")])
@@ -125,7 +157,7 @@ def test_one_element_cell_is_the_lobatto_cell(nh10, ends):
     assert np.abs(JL[nu:] - JE[nu:] * sc[:, None]).max() < 1e-12 * np.abs(JL[nu:]).max()
 
 
-@pytest.mark.parametrize("ends", ["clamp", "mirror"])
+@pytest.mark.parametrize("ends", ["clamp", "mirror", "none"])
 def test_sparse_jacobian_is_the_derivative_of_the_residual(nh10, ends):
     cell = AxisymmetricCell(nh10, AxialMap.uniform(24.0), 6, 64, ends=ends, basis="elements")
     rng = np.random.default_rng(2)
@@ -225,7 +257,7 @@ def test_elements_refine_locally_and_resume_through_a_refinement(nh10, tmp_path)
 
 
 @pytest.mark.parametrize("kw,match", [(dict(N=36), "multiple of 8"), (dict(N=32, N_max=100), "N_max=100"),
-                                      (dict(N=32, symmetric=False, boundary="periodic"), "basis")])
+                                      (dict(N=36, symmetric=False, boundary="periodic"), "multiple of 8")])
 def test_elements_bad_input(nh10, kw, match):
     with pytest.raises(ValueError, match=match):
         nh10.evolve(**{**_PAPER_KW, "basis": "elements", **kw})
@@ -298,3 +330,59 @@ def test_a_refinement_merges_the_over_resolved_elements(nh10):
     assert new.dyn.diagnostics(ynew)[0] == pytest.approx(40.0, rel=1e-12)
     s = np.linspace(0.0, np.pi, 501)
     assert np.abs(new.dyn.surface_radius(ynew, s) - run.dyn.surface_radius(y, s)).max() < 1e-10  # measured 5e-12
+
+
+# --------------------------------------------------------------------------- the whole period on elements
+_WHOLE_KW = dict(Oh=1.0, length=14.0, n=6, basis="elements", symmetric=False, steady_tol=0.0)
+
+
+def test_whole_period_elements_symmetric_start_equals_the_half_cell(nh10):
+    """A mirror-symmetric start on periodic elements (no symmetry imposed) stays symmetric to
+    rounding and follows the half cell on elements (symmetry imposed, the same elements on [0, pi])
+    to 1e-12."""
+    kw = dict(_WHOLE_KW, amplitude=0.1, mode=1, t_end=3.0, dt=0.05, space_tol=1e3)
+    full = nh10.evolve(N=32, **kw)
+    half = nh10.evolve(N=16, **dict(kw, symmetric=True))
+    assert full.params["basis"] == "elements" and full.params["symmetric"] is False
+    assert full.z_out[-1] == pytest.approx(14.0)
+    assert abs(full.final_r_min - half.final_r_min) < 1e-12 and abs(full.final_r_max - half.final_r_max) < 1e-12
+    assert np.abs(full.h - full.h[::-1]).max() < 1e-12
+    assert np.abs(full.volume - 14.0).max() < 1e-12 * 14.0
+
+
+def test_whole_period_elements_agree_with_the_fourier_period(nh10):
+    """A random start with random phases, the same fixed steps (Newton converged) on two
+    independent whole-period bases: periodic elements at space_tol 1e-6 and the full-period
+    Fourier grid resolved to 1e-9 (no map rebuild).  The surfaces agree to 2.2e-11 (measured).
+    No grid event in either: every transfer restarts the BDF2 history with one BDF1 step, whose
+    O(dt^2) error at this fixed dt is 1.2e-5 (the Fourier run at space_tol 1e-6 rebuilds its map
+    once: 1.2e-5 off, 3.2e-6 at dt = 0.05)."""
+    kw = dict(_WHOLE_KW, amplitude=0.2, mode=None, seed=4, t_end=5.0, dt=0.1, N=24, newton_tol=1e-6)
+    el = nh10.evolve(space_tol=1e-6, **kw)
+    fo = nh10.evolve(**dict(kw, basis="fourier", space_tol=1e-9))
+    assert not fo.remaps
+    assert np.abs(el.h - fo.h).max() < 1e-9
+    assert np.abs(el.h - el.h[::-1]).max() > 1e-2  # not mirror-symmetric
+
+
+def test_whole_period_elements_conserve_momentum_and_resume_through_a_refinement(nh10, momentum_log, tmp_path):
+    """The bead forms where the random start puts it; elements are halved there (the map kept
+    uniform), the axial momentum stays zero to rounding at every step through the transfer, the
+    volume is L, the energy decays, and a run stopped after the refinement resumes bit for bit."""
+    kw = dict(_WHOLE_KW, amplitude=0.1, mode=None, seed=4, t_end=80.0, space_tol=1e-5, rtol=1e-3, N=24)
+    r = nh10.evolve(output=tmp_path / "w.h5", **kw)
+    mom = list(momentum_log)
+    assert r.status == "t_end" and r.remaps
+    rec = r.remaps[0]
+    assert rec["map_kept"] and 0 < rec["split"] < rec["from"][1] // 8
+    assert len(mom) > 50 and np.abs(mom).max() < 1e-12
+    assert np.abs(r.volume - 14.0).max() < 1e-12 * 14.0
+    E = r.energy
+    assert np.all(np.diff(E) <= 1e-9 * np.abs(E).max()) and E[-1] < E[0]
+    assert abs(r.h[0] - r.h[-1]) < 1e-10  # z = 0 and z = L: the same point of the thread
+    assert r.final_r_min < 0.7  # the thread has formed (from 1 +- 0.1)
+    part = nh10.evolve(output=tmp_path / "p.h5", max_steps=rec["step"] + 3, **kw)
+    assert part.remaps and part.stats["final_grid"] == rec["to"]
+    res = nh10.evolve(output=tmp_path / "p.h5", restart=tmp_path / "p.h5", **kw)
+    assert np.array_equal(res.r_max, r.r_max) and np.array_equal(res.h, r.h)
+    assert ce.read_result(tmp_path / "p.h5").params["symmetric"] is False

@@ -65,7 +65,8 @@ __all__ = ["AxisymmetricCell", "axial_basis", "kinematics", "jacobian_det", "sur
 #: (ends, basis) -> the axial grid class's name, for every admissible pair
 _GRIDS = {("mirror", "fourier"): "MirrorGrid", ("none", "fourier"): "PeriodicGrid",
           ("mirror", "lobatto"): "LobattoGrid", ("clamp", "lobatto"): "LobattoGrid",
-          ("mirror", "elements"): "ElementGrid", ("clamp", "elements"): "ElementGrid"}
+          ("mirror", "elements"): "ElementGrid", ("clamp", "elements"): "ElementGrid",
+          ("none", "elements"): "ElementGrid"}
 
 
 def axial_basis(ends: str, basis: str | None = None) -> str:
@@ -78,7 +79,7 @@ def axial_basis(ends: str, basis: str | None = None) -> str:
     basis = basis or ("lobatto" if ends == "clamp" else "fourier")
     if (ends, basis) not in _GRIDS:
         raise ValueError(f"basis={basis!r} with ends={ends!r}: the axial basis is 'fourier' (mirror ends or the whole "
-                         "period), 'lobatto' or 'elements' (mirror or clamped end)")
+                         "period), 'lobatto' (mirror or clamped end) or 'elements' (any ends)")
     return basis
 
 PRIMS = ("b", "bt", "bs", "zt", "zs")
@@ -217,13 +218,13 @@ class AxisymmetricCell:
     ends : {"mirror", "clamp", "none"}
         The end s = pi (Z = L/2): a mirror plane, or the paper's clamped end (``1Dbasic``: r = R,
         z = Z there); the end s = 0 is then a mirror plane.  "none": the whole period
-        0 <= Z < L on the full-period Fourier grid (:class:`~capelastic.numerics.fourier.PeriodicGrid`),
-        no symmetry assumed.
+        0 <= Z < L on the full-period Fourier grid (:class:`~capelastic.numerics.fourier.PeriodicGrid`)
+        or on periodic spectral elements (``basis="elements"``), no symmetry assumed.
     basis : {"fourier", "lobatto", "elements"}
         Axial basis: the mirror-folded Fourier grid (both ends mirror planes; the default for
         periodic threads), the Legendre-Gauss-Lobatto grid (a mirror or a clamped end; the default
         for "clamp"), or spectral elements (:class:`~capelastic.numerics.spectral_elements.ElementGrid`,
-        the same ends: a local basis, sparse matrices, for long domains).
+        any of the three ends: a local basis, sparse matrices, for long domains).
     edges : array_like, optional
         Element ends in s of a locally refined element grid (``basis="elements"``; K + 1 values
         with N = 8 K).

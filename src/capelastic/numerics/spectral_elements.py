@@ -1,4 +1,5 @@
-r"""Spectral elements on :math:`s \in [0, \pi]`: a *local* polynomial axial basis (sparse matrices).
+r"""Spectral elements on :math:`s \in [0, \pi]` (or a whole period, :math:`[0, 2\pi)`): a *local*
+polynomial axial basis (sparse matrices).
 
 The global bases of the full axisymmetric cell (:class:`~capelastic.numerics.fourier.MirrorGrid`,
 :class:`~capelastic.numerics.lobatto.LobattoGrid`) couple every axial node with every other: their
@@ -12,7 +13,10 @@ element ends (the standard spectral-element method; Patera 1984, Deville, Fische
   the quadrature is the composite Lobatto rule, exact for degree ``2p - 1`` on each element, so the
   discrete volume stays exact as on the global Lobatto grid;
 * the unknowns of b and w sit at the ``N + 1 = K p + 1`` distinct nodes (w: zero at both ends; b:
-  fixed to 1/2 at a clamped end, as on the Lobatto grid);
+  fixed to 1/2 at a clamped end, as on the Lobatto grid); on a whole period (``right="none"``,
+  s in [0, 2 pi], no mirror plane) the end s = 2 pi is the node s = 0, and both fields have an
+  unknown at each of the N distinct nodes: the elements then carry a thread without symmetry,
+  refined where its beads form, wherever that is;
 * the pressure is discontinuous, :math:`P_0 .. P_{p-2}` on each element (the :math:`P_p - P_{p-2}`
   pair of the global grids, element by element: Maday, Patera & Ronquist 1990).
 
@@ -54,8 +58,11 @@ class ElementGrid:
     ----------
     N : int
         Total degree ``K p`` (a multiple of ``p``, at least ``p``).
-    right : {"clamp", "mirror"}
+    right : {"clamp", "mirror", "none"}
         The end s = pi: a clamped end (b fixed to 1/2, w = 0) or a mirror plane (w = 0, b free).
+        "none": a whole period, s in [0, 2 pi) with the end s = 2 pi the node s = 0 again (every
+        node carries a b and a w unknown; no mirror plane, no clamp): the periodic cell without
+        symmetry, ``ends="none"`` of the cell.
     p : int
         Degree of every element (>= 4).
 
@@ -63,7 +70,7 @@ class ElementGrid:
     ----------
     s, weights : ndarray (K (p+1),)
         Quadrature points (element by element, element ends repeated) and composite Lobatto
-        weights (:math:`\sum w = \pi`).
+        weights (:math:`\sum w` = span: pi, or 2 pi on a whole period).
     even_nodes, odd_nodes : ndarray of int
         For each b (w) unknown, the index of one quadrature point at its node (the first one).
     Ie, De, Eo, Do : scipy.sparse.csr_array
@@ -75,7 +82,6 @@ class ElementGrid:
     """
 
     kind = "elements"
-    span = np.pi
     sparse = True
 
     def __init__(self, N: int, right: str = "clamp", p: int = ELEMENT_DEGREE, layers: int | None = None,
@@ -86,9 +92,11 @@ class ElementGrid:
         if N < p or N % p:
             raise ValueError(f"N={N!r}: the spectral-element grid needs N = K p, a positive multiple of the element "
                              f"degree p = {p}")
-        if right not in RIGHT_ENDS:
-            raise ValueError(f"right={right!r}: the end s = pi is one of {RIGHT_ENDS}")
+        if right not in RIGHT_ENDS + ("none",):
+            raise ValueError(f"right={right!r}: the end s = pi is one of {RIGHT_ENDS}, or 'none' (a whole period)")
         self.N, self.p, self.K, self.right = N, p, N // p, right
+        #: the computational interval [0, span]: half a period (pi) or, periodic, a whole one (2 pi)
+        self.span = span = 2 * np.pi if right == "none" else np.pi
         K = self.K
         m = (min(CLAMP_LAYERS, K // 4) if layers is None else int(layers)) if right == "clamp" else 0
         if not 0 <= m < K:
@@ -104,18 +112,18 @@ class ElementGrid:
             # (sizes a(1 - r), a r (1 - r), ..., a r^m): the corner of the clamped section and the free
             # surface is singular, and on equal elements its error spreads over the whole cell
             # (measured: 400x larger at N = 64, tests/test_spectral_elements.py)
-            a = np.pi / (K - m)
+            a = span / (K - m)
             edges = a * np.arange(K - m + 1)
             if m:
-                edges = np.concatenate([edges[:-1], np.pi - a * ratio ** np.arange(1, m + 1), [np.pi]])
+                edges = np.concatenate([edges[:-1], span - a * ratio ** np.arange(1, m + 1), [span]])
         else:  # given element ends (a locally refined grid)
             edges = np.array(edges, dtype=float)
             if edges.shape != (K + 1,) or not (np.all(np.diff(edges) > 0) and edges[0] == 0.0
-                                                and abs(edges[-1] - np.pi) < 1e-14):
-                raise ValueError(f"edges: K + 1 = {K + 1} increasing element ends from 0 to pi are needed "
+                                                and abs(edges[-1] - span) < 1e-14):
+                raise ValueError(f"edges: K + 1 = {K + 1} increasing element ends from 0 to {span:.6g} are needed "
                                  f"(got {edges.shape[0] if edges.ndim == 1 else edges.shape} values)")
             self.layers = 0
-        edges[0], edges[-1] = 0.0, np.pi
+        edges[0], edges[-1] = 0.0, span
         self.edges = edges
         h = np.diff(edges)
         self.h = h                                               # element sizes
@@ -129,16 +137,22 @@ class ElementGrid:
         nq = K * (p + 1)
         self.nq = nq
         # global node -> b / w unknown index (-1: not an unknown)
-        nb = N if right == "clamp" else N + 1
-        ib = np.arange(N + 1)
-        ib[nb:] = -1
-        iw = np.arange(N + 1) - 1
-        iw[0] = iw[N] = -1
+        if right == "none":
+            # a whole period: node N (s = 2 pi) is node 0, every node carries both unknowns
+            ib = iw = np.append(np.arange(N), 0)
+            nb, w_nodes = N, slice(0, N)
+        else:
+            nb = N if right == "clamp" else N + 1
+            ib = np.arange(N + 1)
+            ib[nb:] = -1
+            iw = np.arange(N + 1) - 1
+            iw[0] = iw[N] = -1
+            w_nodes = slice(1, N)
         self._unknown = {"b": ib[node], "w": iw[node]}
         first = np.full(N + 1, -1)
         first[node.ravel()[::-1]] = np.arange(nq)[::-1]       # first point of every node
         self.even_nodes = first[:nb]
-        self.odd_nodes = first[1:N]
+        self.odd_nodes = first[w_nodes]
         I = np.eye(p + 1)
         self.Ie, self.De = self._global(I, "b"), self._global(self.Dloc, "b")
         self.Eo, self.Do = self._global(I, "w"), self._global(self.Dloc, "w")
@@ -312,7 +326,7 @@ class ElementGrid:
         if toward is not None:
             k = np.clip(np.searchsorted(self.edges, s), 1, self.K)   # nearest end: k - 1 or k
             k = np.where(np.abs(self.edges[k - 1] - s) < np.abs(self.edges[k] - s), k - 1, k)
-            on = np.abs(self.edges[k] - s) <= 64 * np.finfo(float).eps * np.pi
+            on = np.abs(self.edges[k] - s) <= 64 * np.finfo(float).eps * self.span
             e = np.where(on, np.where(np.asarray(toward, dtype=float) < s, k - 1, k), e)
         e = np.clip(e, 0, self.K - 1)
         return e, 2 * (s - self.edges[e]) / self.h[e] - 1

@@ -31,7 +31,7 @@ def add_arguments(p):
                         "spectral elements, sparse, for long domains such as the paper's L = 100)")
     p.add_argument("--full-period", action="store_true",
                    help="axisymmetric: compute the whole period, no mirror symmetry assumed (a random start "
-                        "then has random phases)")
+                        "then has random phases; Fourier, or --basis elements for long periodic threads)")
     p.add_argument("--amplitude", type=float, default=0.01, help="relative perturbation of h^2 (default 0.01)")
     p.add_argument("--mode", type=int, default=None, help="single perturbation mode k (default: random)")
     p.add_argument("--seed", type=int, default=None, help="seed of the random perturbation")

@@ -670,16 +670,20 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
         Axial basis (None: Fourier for "periodic", Lobatto for "paper"; the Fourier basis cannot
         carry the clamp).  "lobatto" on a periodic cell is an independent check of a Fourier run.
         "elements": spectral elements of degree 8 (:mod:`capelastic.numerics.spectral_elements`:
-        sparse matrices, SuperLU), graded at a clamp and refined locally (below); N and N_max
-        are then multiples of 8 (N = 8 K for K elements, up to 8192 and 16384).
+        sparse matrices, SuperLU), graded at a clamp and refined locally (below), on any ends
+        (a mirror plane, the clamp, or a whole period with ``symmetric=False``); N and N_max
+        are then multiples of 8 (N = 8 K for K elements, up to 8192 and 16384; N counts the
+        computed interval: half a period, or the whole one).
     symmetric : bool
         True (default): the periodic thread is mirror-symmetric about z = 0 and z = L/2 and half a
-        period is computed.  False: the whole period on the full-period Fourier grid
-        (:class:`~capelastic.numerics.fourier.PeriodicGrid`), no symmetry assumed (a random start
-        then has random phases; momentum and symmetry are properties, not constructions: the
-        transfers to a rebuilt grid keep the total axial momentum exactly).  The map is rebuilt on
-        the whole period's surface (a bump at every steep flank; the surface's own Z(z), not slender
-        kinematics), wherever the bead forms.  Outputs cover 0 <= z <= L.
+        period is computed.  False: the whole period, no symmetry assumed (a random start then has
+        random phases; momentum and symmetry are properties, not constructions: the transfers to
+        another grid keep the total axial momentum exactly), on the full-period Fourier grid
+        (:class:`~capelastic.numerics.fourier.PeriodicGrid`; the map is rebuilt on the whole
+        period's surface, a bump at every steep flank, the surface's own Z(z), not slender
+        kinematics, wherever the bead forms) or, ``basis="elements"``, on periodic spectral
+        elements (``ElementGrid(right="none")``: the uniform map kept, the elements halved and
+        merged where the beads form; long periodic threads).  Outputs cover 0 <= z <= L.
     amplitude, mode, seed : float, int or None, int or None
         Initial state at rest, exactly incompressible: :math:`r = R\rho(Z)`,
         :math:`z = \int_0^Z\rho^{-2}`, :math:`\rho^{-2} = 1 - a\,p(Z)`, so

@@ -1,0 +1,83 @@
+"""Benchmark: periodic threads without mirror symmetry (``symmetric=False``), run time against error.
+
+Run:  OPENBLAS_NUM_THREADS=1 .venv/bin/python benchmarks/bench_whole_period.py [--quick]
+
+Case: neo-Hookean, alpha = 50, Oh = 1, a random 1 % start with random phases (seed 1) on a whole
+period, no symmetry imposed, to rest (max generalised velocity and acceleration < 1e-6).
+
+* One fastest wavelength, L = 2 pi / q* = 16.7666341307: the single bead forms where the start
+  puts it, and its final radii do not depend on where, so the error is max |r - r_ref| over the
+  final r_min and r_max with r_ref from ``periodic_state(L)`` (Newton on the same equations, an
+  independent route).
+* Four fastest wavelengths, L = 67.07 (``--quick`` leaves it out): the beads form where the random
+  start puts them; the row reports the grid, the steps and the final radii (no closed reference:
+  the beads need not be equal).
+
+Compared in the same run:
+
+* periodic spectral elements (``basis="elements"``): the uniform map kept, elements of degree 8
+  halved where the tail exceeds ``space_tol`` and merged where it is far below;
+* the full-period Fourier grid (the default ``basis``): the map rebuilt on the whole period's
+  surface (a bump at every steep flank), N raised where the rebuilt map is not enough;
+* the baseline a user would write first: the full-period Fourier grid on a fixed uniform map
+  (``space_tol=1``: never rebuilt) at a large N.
+
+Every row is stopped after ``WALL`` seconds if it has not come to rest (the dense Fourier matrices
+of a whole period grow as (3 n (2N + 1))^2).  Benchmarks are not tests: nothing is asserted.
+"""
+
+import math
+import sys
+import time
+
+import capelastic as ce
+
+ALPHA, OH = 50.0, 1.0
+WALL = 300.0
+
+
+def _row(m, L, ref, name, **kw):
+    label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k not in ("basis",))
+    t0 = time.perf_counter()
+    try:
+        r = m.evolve(Oh=OH, length=L, symmetric=False, n=8, amplitude=0.01, mode=None, seed=1, steady_tol=1e-6,
+                     rtol=1e-3, wall_time=WALL, progress=False, **kw)
+    except ce.CapelasticError as exc:
+        print(f"{name:16s} {label:34s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:90]}")
+        return
+    wall = time.perf_counter() - t0
+    err = (f"{max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max)):9.2e}" if ref is not None
+           else f"{'':9s}")
+    note = "" if r.status == "steady" else f"  ({r.status} at t = {r.t[-1]:.1f}: not at rest)"
+    print(f"{name:16s} {label:34s} {wall:8.1f} {err} {r.final_r_min:9.6f} {r.final_r_max:9.6f} "
+          f"{r.stats['accepted']:6d} {str(tuple(r.stats['final_grid'])):>12s} {len(r.remaps):7d}{note}")
+
+
+def main(quick=False):
+    m = ce.AxisymmetricModel(ce.NeoHookean(), ALPHA)
+    lam = 2 * math.pi / m.fastest_mode(OH).q
+    ref = m.periodic_state(lam)
+    head = (f"{'method':16s} {'settings':34s} {'time s':>8s} {'error':>9s} {'r_min':>9s} {'r_max':>9s} {'steps':>6s} "
+            f"{'final (n, N)':>12s} {'events':>7s}")
+    print(f"one fastest wavelength, no symmetry (alpha = {ALPHA:g}, L = {lam:.10f}, random 1 % start, seed 1, to "
+          f"rest): reference r_min = {ref.r_min:.10f}, r_max = {ref.r_max:.10f}")
+    print(head)
+    rows = [("elements", dict(basis="elements", N=32, space_tol=1e-4, N_max=4096)),
+            ("elements", dict(basis="elements", N=32, space_tol=1e-5, N_max=4096)),
+            ("fourier, rebuilt", dict(N=32, space_tol=1e-4, N_max=512))]
+    if not quick:
+        rows += [("fourier, uniform", dict(N=192, space_tol=1.0, N_max=192))]
+    for name, kw in rows:
+        _row(m, lam, ref, name, **kw)
+    if quick:
+        return
+    L4 = 4 * lam
+    print(f"\nfour fastest wavelengths, no symmetry (L = {L4:.6f}, the same start): no closed reference")
+    print(head)
+    for name, kw in [("elements", dict(basis="elements", N=64, space_tol=1e-4, N_max=8192)),
+                     ("fourier, rebuilt", dict(N=64, space_tol=1e-4, N_max=1024))]:
+        _row(m, L4, None, name, **kw)
+
+
+if __name__ == "__main__":
+    main(quick="--quick" in sys.argv)
