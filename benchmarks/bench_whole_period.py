@@ -6,12 +6,14 @@ Case: neo-Hookean, alpha = 50, Oh = 1, a random 1 % start with random phases (se
 period, no symmetry imposed, to rest (max generalised velocity and acceleration < 1e-6).
 
 * One fastest wavelength, L = 2 pi / q* = 16.7666341307: the single bead forms where the start
-  puts it, and its final radii do not depend on where, so the error is max |r - r_ref| over the
-  final r_min and r_max with r_ref from ``periodic_state(L)`` (Newton on the same equations, an
-  independent route).
-* Four fastest wavelengths, L = 67.07 (``--quick`` leaves it out): the beads form where the random
-  start puts them; the row reports the grid, the steps and the final radii (no closed reference:
-  the beads need not be equal).
+  puts it, and its final shape does not depend on where.  Two errors against ``periodic_state(L)``
+  (Newton on the same equations, an independent route): of the final r_min and r_max (located on
+  the interpolant), and of the whole final profile h(z) at its 129 output points, the reference
+  translated to the bead's position by least squares -- the extrema alone can be lucky (a flat
+  thread's minimum moves little with the error elsewhere).
+* Four fastest wavelengths, L = 67.07 (``--quick`` leaves it out), to t = 400: the beads form where
+  the random start puts them and coarsen; the row reports the grid, the steps and the final radii
+  (no closed reference: the beads need not be equal, and they drift for thousands of time units).
 
 Compared in the same run:
 
@@ -30,10 +32,32 @@ import math
 import sys
 import time
 
+import numpy as np
+
 import capelastic as ce
 
 ALPHA, OH = 50.0, 1.0
 WALL = 300.0
+
+
+def profile_error(r, ref, L):
+    """max |h - h_ref| over the final profile's output points, h_ref translated by least squares."""
+    from scipy.optimize import minimize_scalar
+
+    z, h = r.z_out, r.h
+
+    def folded(c):
+        zz = np.mod(z - c, L)
+        return ref.h(np.where(zz > L / 2, L - zz, zz))
+
+    def misfit(c):
+        return float(np.sum((h - folded(c)) ** 2))
+
+    cs = np.linspace(0.0, L, 2001)  # a coarse scan first: a state far from rest has no clear bracket
+    c0 = cs[int(np.argmin([misfit(c) for c in cs]))]
+    dc = cs[1] - cs[0]
+    c = minimize_scalar(misfit, bounds=(c0 - dc, c0 + dc), method="bounded", options={"xatol": 1e-12}).x
+    return float(np.max(np.abs(h - folded(c))))
 
 
 def _row(m, L, ref, name, **kw):
@@ -46,8 +70,8 @@ def _row(m, L, ref, name, **kw):
         print(f"{name:16s} {label:34s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:90]}")
         return
     wall = time.perf_counter() - t0
-    err = (f"{max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max)):9.2e}" if ref is not None
-           else f"{'':9s}")
+    err = (f"{max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max)):9.2e} "
+           f"{profile_error(r, ref, L):9.2e}" if ref is not None else f"{'':19s}")
     note = "" if r.status == "steady" else f"  ({r.status} at t = {r.t[-1]:.1f}: not at rest)"
     print(f"{name:16s} {label:34s} {wall:8.1f} {err} {r.final_r_min:9.6f} {r.final_r_max:9.6f} "
           f"{r.stats['accepted']:6d} {str(tuple(r.stats['final_grid'])):>12s} {len(r.remaps):7d}{note}")
@@ -57,8 +81,8 @@ def main(quick=False):
     m = ce.AxisymmetricModel(ce.NeoHookean(), ALPHA)
     lam = 2 * math.pi / m.fastest_mode(OH).q
     ref = m.periodic_state(lam)
-    head = (f"{'method':16s} {'settings':34s} {'time s':>8s} {'error':>9s} {'r_min':>9s} {'r_max':>9s} {'steps':>6s} "
-            f"{'final (n, N)':>12s} {'events':>7s}")
+    head = (f"{'method':16s} {'settings':34s} {'time s':>8s} {'err r':>9s} {'err h(z)':>9s} {'r_min':>9s} "
+            f"{'r_max':>9s} {'steps':>6s} {'final (n, N)':>12s} {'events':>7s}")
     print(f"one fastest wavelength, no symmetry (alpha = {ALPHA:g}, L = {lam:.10f}, random 1 % start, seed 1, to "
           f"rest): reference r_min = {ref.r_min:.10f}, r_max = {ref.r_max:.10f}")
     print(head)
@@ -72,10 +96,10 @@ def main(quick=False):
     if quick:
         return
     L4 = 4 * lam
-    print(f"\nfour fastest wavelengths, no symmetry (L = {L4:.6f}, the same start): no closed reference")
+    print(f"\nfour fastest wavelengths, no symmetry (L = {L4:.6f}, the same start, to t = 400): no closed reference")
     print(head)
-    for name, kw in [("elements", dict(basis="elements", N=64, space_tol=1e-4, N_max=8192)),
-                     ("fourier, rebuilt", dict(N=64, space_tol=1e-4, N_max=1024))]:
+    for name, kw in [("elements", dict(basis="elements", N=64, space_tol=1e-4, N_max=8192, t_end=400.0)),
+                     ("fourier, rebuilt", dict(N=64, space_tol=1e-4, N_max=1024, t_end=400.0))]:
         _row(m, L4, None, name, **kw)
 
 

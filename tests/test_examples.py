@@ -365,6 +365,23 @@ def test_full_dynamics_domains(tmp_path_factory):
     assert np.abs(full.snapshot_h[:, 0] - full.snapshot_h[:, -1]).max() < 1e-10  # z = 0 and L: one point
 
 
+def test_long_periodic_thread(tmp_path_factory):
+    """The quick path (alpha = 10, two wavelengths, whole period on elements): volume L, the axial
+    momentum's consequence z = 0 and z = L one point, not mirror-symmetric, a bead has formed; a
+    second call reads the finished file back."""
+    out = tmp_path_factory.mktemp("long_periodic_thread") / "long_periodic_thread.png"
+    mod = load("long_periodic_thread")
+    res = mod.main(out=str(out), quick=True)
+    r, L = res["run"], res["L"]
+    assert out.stat().st_size > 10_000
+    assert r.status == "t_end" and r.params["basis"] == "elements" and r.params["symmetric"] is False
+    assert np.abs(r.volume - L).max() < 1e-10 * L
+    assert abs(r.h[0] - r.h[-1]) < 1e-10 and np.abs(r.h - r.h[::-1]).max() > 1e-3
+    assert res["beads"] >= 1 and r.final_r_min < 1.0 < r.final_r_max
+    again = mod.main(out=str(out), quick=True)["run"]
+    assert np.array_equal(again.h, r.h) and again.path == str(out.with_suffix(".h5"))
+
+
 def test_fig1_paper_domain(tmp_path_factory):
     """The quick path (L = 20, alpha = 10, spectral elements): the clamp holds h = h0, the volume is
     2L, the energy decays, the thread has formed; a second call reads the finished file back."""

@@ -386,3 +386,33 @@ def test_whole_period_elements_conserve_momentum_and_resume_through_a_refinement
     res = nh10.evolve(output=tmp_path / "p.h5", restart=tmp_path / "p.h5", **kw)
     assert np.array_equal(res.r_max, r.r_max) and np.array_equal(res.h, r.h)
     assert ce.read_result(tmp_path / "p.h5").params["symmetric"] is False
+
+
+def test_whole_period_elements_follow_a_random_start_to_the_periodic_state_at_alpha_50():
+    """alpha = 50, one fastest wavelength, a random 1 % start with random phases, no symmetry: the
+    bead forms where the start puts it, the elements are refined there (the map stays uniform),
+    and the rest state is the periodic state within the run's own error estimate (measured: 1.6e-8
+    in r_min, r_max and 2.2e-6 over the profile, estimate 1.3e-5, N = 184, in 27 s; the whole-period Fourier maps needed N = 256 by t = 105 on
+    this start, docs/axisymmetric-dynamics.md)."""
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 50.0)
+    L = 2 * np.pi / m.fastest_mode(1.0).q
+    ref = m.periodic_state(L)
+    r = m.evolve(Oh=1.0, length=L, symmetric=False, basis="elements", n=8, N=32, amplitude=0.01, mode=None, seed=1,
+                 steady_tol=1e-6, rtol=1e-3, space_tol=1e-4, N_max=1024)
+    assert r.status == "steady" and r.remaps and all(rec["map_kept"] for rec in r.remaps)
+    err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))
+    assert err < r.error_estimate <= 1e-4
+    assert np.abs(r.volume - L).max() < 1e-10 * L
+    # the whole profile, not only its extrema (a flat thread's minimum can be lucky): the reference
+    # translated to the bead by least squares, at the 129 output points (measured 2.2e-6)
+    from scipy.optimize import minimize_scalar
+
+    def misfit(c):
+        zz = np.mod(r.z_out - c, L)
+        return r.h - ref.h(np.where(zz > L / 2, L - zz, zz))
+
+    cs = np.linspace(0.0, L, 2001)
+    c0 = cs[int(np.argmin([np.sum(misfit(c) ** 2) for c in cs]))]
+    c = minimize_scalar(lambda c: float(np.sum(misfit(c) ** 2)), bounds=(c0 - cs[1], c0 + cs[1]), method="bounded",
+                        options={"xatol": 1e-12}).x
+    assert np.abs(misfit(c)).max() < r.error_estimate
