@@ -24,8 +24,9 @@ Compared in the same run:
 * the baseline a user would write first: the full-period Fourier grid on a fixed uniform map
   (``space_tol=1``: never rebuilt) at a large N.
 
-Every row is stopped after ``WALL`` seconds if it has not come to rest (the dense Fourier matrices
-of a whole period grow as (3 n (2N + 1))^2).  Benchmarks are not tests: nothing is asserted.
+Every Fourier row is stopped after ``WALL`` seconds if it has not come to rest (the dense Fourier
+matrices of a whole period grow as (3 n (2N + 1))^2); the element rows run to their end (the
+four-wavelength one about 11 min).  Benchmarks are not tests: nothing is asserted.
 """
 
 import math
@@ -62,10 +63,12 @@ def profile_error(r, ref, L):
 
 def _row(m, L, ref, name, **kw):
     label = ", ".join(f"{k}={v:g}" for k, v in kw.items() if k not in ("basis",))
+    # only the Fourier rows are capped: they are the ones that do not come to rest in minutes
+    wall = None if kw.get("basis") == "elements" else WALL
     t0 = time.perf_counter()
     try:
         r = m.evolve(Oh=OH, length=L, symmetric=False, n=8, amplitude=0.01, mode=None, seed=1, steady_tol=1e-6,
-                     rtol=1e-3, wall_time=WALL, progress=False, **kw)
+                     rtol=1e-3, wall_time=wall, progress=False, **kw)
     except ce.CapelasticError as exc:
         print(f"{name:16s} {label:34s} {time.perf_counter() - t0:8.1f}   failed: {str(exc)[:90]}")
         return
