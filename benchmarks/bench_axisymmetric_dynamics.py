@@ -188,7 +188,8 @@ def whole_period(quick=False):
     """A start without mirror symmetry on one whole period (``symmetric=False``): alpha = 10, a
     random 5 % start with random phases (seed 3), to rest (steady_tol 1e-6).  The error of the
     final r_min, r_max against ``periodic_state`` (the bead forms where the start puts it; the
-    radii do not depend on where).  Rows: maps rebuilt on the whole period's surface, against the
+    radii do not depend on where).  Rows: maps rebuilt on the whole period's surface, periodic
+    spectral elements (``basis="elements"``: the uniform map kept, elements refined), against the
     baseline of a fixed uniform map (the former behaviour raised N on the uniform map: N = 192 at
     the end, 79 s, measured 2026-12-18)."""
     m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)

@@ -8,8 +8,9 @@ where the thread has passed (no map has to follow several beads at once); the ra
 
 Plotted: the surface h(z, t) as a space-time diagram, and the final profile (mirrored about the
 axis) with the thread radius of the periodic state of one fastest wavelength (``periodic_state``)
-for comparison.  The run writes ``long_periodic_thread.h5`` beside the PNG; a killed run resumes
-from it, a finished one is read back.
+for comparison.  The run writes ``long_periodic_thread_alpha50.h5`` beside the PNG (``_alpha10``
+for ``--quick``: the two never share a file); a killed run resumes from it, a finished one is
+read back.
 
 Run time (2 cores, 2026-12-18, with another job on the second core): 691 s to t = 400 (431
 steps, 20 refinement events, final N = 872).  Four beads grow, three of them coalesce at
@@ -47,7 +48,7 @@ def main(out="long_periodic_thread.png", quick=False) -> dict:
 
     p = QUICK if quick else RUN
     out = Path(out)
-    path = out.with_suffix(".h5")
+    path = out.with_name(f"{out.stem}_alpha{p['alpha']:g}.h5")  # quick and full runs never share a file
     # ----------------------------------------------------------------------- Model
     model = ce.AxisymmetricModel(material, p["alpha"])
     lam = 2 * math.pi / model.fastest_mode(OH).q

@@ -902,6 +902,25 @@ def test_surface_extrema_are_located_not_sampled(nh10):
     assert lo < r.min() - 1e-6 or hi > r.max() + 1e-6  # the samples alone would have been off
 
 
+@pytest.mark.parametrize("basis, N", [("fourier", 32), ("elements", 64)])
+def test_surface_extrema_are_located_through_the_seam_of_a_whole_period(nh10, basis, N):
+    # s = 0 and s = 2 pi are one point of a whole period: a bead whose top lies just before
+    # s = 2 pi has its extreme sample at s = 0 (argmax takes the first of the two equal values),
+    # and its window must wrap (found by review: clipped at s = 0 the located r_max was the
+    # sample, 1.1e-5 off on elements, 4.3e-5 on the Fourier period); the mirror image is a control
+    from capelastic.models.axisymmetric_dynamics import AxisymmetricDynamics
+
+    cell = AxisymmetricCell(nh10, AxialMap.uniform(14.0), 6, N, ends="none", basis=basis)
+    dyn = AxisymmetricDynamics(cell, 1.0)
+    ds = 2 * np.pi / (4 * cell.grid.N)  # the sample spacing of surface_extrema
+    fine = np.linspace(0.0, 2 * np.pi, 400001)
+    for phi in (3 * ds / 8, -3 * ds / 8):  # the top at s = 2 pi - 3 ds / 8, and at s = 3 ds / 8
+        y = dyn.perturbed_state(0.3, [1.0], phases=[phi])
+        r = dyn.surface_radius(y, fine)
+        lo, hi = dyn.surface_extrema(y)
+        assert abs(hi - r.max()) < 1e-10 and abs(lo - r.min()) < 1e-10
+
+
 def test_whole_period_random_start_follows_the_thread_to_the_periodic_state(nh10):
     # a non-symmetric start on a whole period: the maps rebuilt on the surface follow the bead
     # wherever it forms; the steady state is the periodic state (moved along the axis), within the

@@ -366,9 +366,9 @@ def test_full_dynamics_domains(tmp_path_factory):
 
 
 def test_long_periodic_thread(tmp_path_factory):
-    """The quick path (alpha = 10, two wavelengths, whole period on elements): volume L, the axial
-    momentum's consequence z = 0 and z = L one point, not mirror-symmetric, a bead has formed; a
-    second call reads the finished file back."""
+    """The quick path (alpha = 10, two wavelengths, whole period on elements): volume L, z = 0 and
+    z = L one point, not mirror-symmetric, the perturbation has grown (the instability: measured
+    from a range of 0.05 to 0.29 at t = 60); a second call reads the finished file back."""
     out = tmp_path_factory.mktemp("long_periodic_thread") / "long_periodic_thread.png"
     mod = load("long_periodic_thread")
     res = mod.main(out=str(out), quick=True)
@@ -377,9 +377,10 @@ def test_long_periodic_thread(tmp_path_factory):
     assert r.status == "t_end" and r.params["basis"] == "elements" and r.params["symmetric"] is False
     assert np.abs(r.volume - L).max() < 1e-10 * L
     assert abs(r.h[0] - r.h[-1]) < 1e-10 and np.abs(r.h - r.h[::-1]).max() > 1e-3
-    assert res["beads"] >= 1 and r.final_r_min < 1.0 < r.final_r_max
+    h0 = r.snapshot_h[0]
+    assert r.final_r_max - r.final_r_min > 4 * (h0.max() - h0.min()) and res["beads"] >= 1
     again = mod.main(out=str(out), quick=True)["run"]
-    assert np.array_equal(again.h, r.h) and again.path == str(out.with_suffix(".h5"))
+    assert np.array_equal(again.h, r.h) and again.path == str(out.with_name("long_periodic_thread_alpha10.h5"))
 
 
 def test_fig1_paper_domain(tmp_path_factory):

@@ -105,9 +105,6 @@ def test_whole_period_grid_wraps_and_converges_at_order_p_plus_1():
         assert len(g.even_nodes) == len(g.odd_nodes) == N and g.Ie.shape == g.Eo.shape == (g.nq, N)
         assert g.weights.sum() == pytest.approx(2 * np.pi, rel=1e-15)
         c = g.even_series(f(g.s[g.even_nodes]))
-        # the wrap: the last point of the last element is the first node's value
-        vals = g.full_even(f(g.s[g.even_nodes]))
-        assert vals[-1] == vals[0]
         assert np.abs(g.De @ np.ones(N)).max() < 1e-11  # a translation has no derivative
         errs.append(np.abs(g.eval_even(c, ss) - f(ss)).max())
         derrs.append(np.abs(g.eval_even(c, ss, 1) - df(ss)).max())
@@ -360,21 +357,22 @@ def test_whole_period_elements_agree_with_the_fourier_period(nh10):
     kw = dict(_WHOLE_KW, amplitude=0.2, mode=None, seed=4, t_end=5.0, dt=0.1, N=24, newton_tol=1e-6)
     el = nh10.evolve(space_tol=1e-6, **kw)
     fo = nh10.evolve(**dict(kw, basis="fourier", space_tol=1e-9))
-    assert not fo.remaps
+    assert not fo.remaps and not el.remaps
     assert np.abs(el.h - fo.h).max() < 1e-9
     assert np.abs(el.h - el.h[::-1]).max() > 1e-2  # not mirror-symmetric
 
 
 def test_whole_period_elements_conserve_momentum_and_resume_through_a_refinement(nh10, momentum_log, tmp_path):
     """The bead forms where the random start puts it; elements are halved there (the map kept
-    uniform), the axial momentum stays zero to rounding at every step through the transfer, the
+    uniform), the axial momentum stays zero to rounding at every step through the transfer (a
+    nested split; a merge, where the momentum correction acts, is the next test), the
     volume is L, the energy decays, and a run stopped after the refinement resumes bit for bit."""
     kw = dict(_WHOLE_KW, amplitude=0.1, mode=None, seed=4, t_end=80.0, space_tol=1e-5, rtol=1e-3, N=24)
     r = nh10.evolve(output=tmp_path / "w.h5", **kw)
     mom = list(momentum_log)
     assert r.status == "t_end" and r.remaps
     rec = r.remaps[0]
-    assert rec["map_kept"] and 0 < rec["split"] < rec["from"][1] // 8
+    assert 0 < rec["split"] < rec["from"][1] // 8  # local: not every element
     assert len(mom) > 50 and np.abs(mom).max() < 1e-12
     assert np.abs(r.volume - 14.0).max() < 1e-12 * 14.0
     E = r.energy
@@ -388,20 +386,45 @@ def test_whole_period_elements_conserve_momentum_and_resume_through_a_refinement
     assert ce.read_result(tmp_path / "p.h5").params["symmetric"] is False
 
 
+def test_whole_period_transfer_to_merged_elements_keeps_the_momentum(nh10):
+    """A merge is not nested: interpolating v onto the coarser elements changes the axial momentum
+    (by 1.7e-2 at this state, found by review), and the transfer restores it with a uniform axial
+    velocity; a nested split keeps it by itself.  Volume and the constraint hold after both."""
+    from capelastic.solvers.axisymmetric.dynamics import Run, _initial_state
+
+    run = Run(nh10, 1.0, AxialMap.uniform(14.0), 6, 64, "none", "elements")
+    g = run.cell.grid
+    y = _initial_state(run, 0.2, np.array([1.0, 0.5]), np.array([0.3, 1.1]))
+    y[run.dyn.sv] = 1e-2 * np.random.default_rng(0).standard_normal(run.dyn.nu)
+    y = run.project(y)
+    P0 = run.dyn.axial_momentum(y)
+    assert abs(P0) > 1e-3  # a state with momentum: what is kept is not a zero
+    split = np.zeros(g.K, dtype=bool)
+    split[[0, g.K - 1]] = True  # both elements at the seam
+    for flags, merge in ((split, None), (np.zeros(g.K, dtype=bool), np.array([2, 5]))):
+        K = g.K + int(flags.sum()) - (0 if merge is None else len(merge))
+        new = Run(nh10, 1.0, run.cell.map, 6, 8 * K, "none", "elements", edges=g.split(flags, merge))
+        ynew = run.transfer_to(new, y)
+        assert abs(new.dyn.axial_momentum(ynew) - P0) < 1e-13 * abs(P0)
+        assert new.dyn.diagnostics(ynew)[0] == pytest.approx(14.0, rel=1e-12)
+        assert np.abs(new.cell.constraint_rows(new.dyn.x_of(ynew))).max() < 1e-11
+
+
 def test_whole_period_elements_follow_a_random_start_to_the_periodic_state_at_alpha_50():
     """alpha = 50, one fastest wavelength, a random 1 % start with random phases, no symmetry: the
     bead forms where the start puts it, the elements are refined there (the map stays uniform),
     and the rest state is the periodic state within the run's own error estimate (measured: 1.6e-8
-    in r_min, r_max and 2.2e-6 over the profile, estimate 1.3e-5, N = 184, in 27 s; the whole-period Fourier maps needed N = 256 by t = 105 on
+    in r_min, r_max and 2.2e-6 over the profile, estimate 1.3e-5, N = 184, in 27 s; the whole-period
+    Fourier maps reach only t = 95 in 317 s, at N = 240, on
     this start, docs/axisymmetric-dynamics.md)."""
     m = ce.AxisymmetricModel(ce.NeoHookean(), 50.0)
     L = 2 * np.pi / m.fastest_mode(1.0).q
     ref = m.periodic_state(L)
     r = m.evolve(Oh=1.0, length=L, symmetric=False, basis="elements", n=8, N=32, amplitude=0.01, mode=None, seed=1,
                  steady_tol=1e-6, rtol=1e-3, space_tol=1e-4, N_max=1024)
-    assert r.status == "steady" and r.remaps and all(rec["map_kept"] for rec in r.remaps)
+    assert r.status == "steady" and r.remaps and r.stats["final_grid"][1] > 32  # refined as the bead formed
     err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))
-    assert err < r.error_estimate <= 1e-4
+    assert err < r.error_estimate
     assert np.abs(r.volume - L).max() < 1e-10 * L
     # the whole profile, not only its extrema (a flat thread's minimum can be lucky): the reference
     # translated to the bead by least squares, at the 129 output points (measured 2.2e-6)

@@ -406,21 +406,27 @@ class AxisymmetricDynamics:
         :math:`\tfrac12|h''|\,\delta z^2` wherever the extremum lies between samples (measured: 2.3e-4
         on a full period at N = 32, where a bead sits anywhere; on a half cell the extrema lie on the
         mirror planes, which are samples).  The located value is kept only where it is more extreme
-        than the sample (never worse)."""
+        than the sample (never worse).  On a whole period (``ends="none"``) s = 0 and s = span are
+        one point: the window around an extreme sample wraps through it (an extremum just before
+        s = span would otherwise be cut off by a window clipped at s = 0)."""
         c = self.cell
         g = c.grid
         bs = self._fields(y[self.su])["b"][-1]
         coef = g.even_series(bs, end=0.5)
+        periodic = c.ends == "none"
         ss = np.linspace(0.0, g.span, 4 * g.N + 1)
         r = self.surface_radius(y, ss)
         ds = ss[1] - ss[0]
+
+        def at(s, d=0):  # the interpolant at s (taken modulo the period on a whole period)
+            return float(g.eval_even(coef, np.array([np.mod(s, g.span) if periodic else s]), d)[0])
+
         out = []
         for j, sign in ((int(np.argmin(r)), -1.0), (int(np.argmax(r)), 1.0)):
-            lo, hi = max(ss[j] - ds, 0.0), min(ss[j] + ds, g.span)
+            lo, hi = (ss[j] - ds, ss[j] + ds) if periodic else (max(ss[j] - ds, 0.0), min(ss[j] + ds, g.span))
             s = ss[j]
             for _ in range(30):
-                d1 = float(g.eval_even(coef, np.array([s]), 1)[0])
-                d2 = float(g.eval_even(coef, np.array([s]), 2)[0])
+                d1, d2 = at(s, 1), at(s, 2)
                 if d2 == 0.0 or not np.isfinite(d1 / d2):
                     break
                 s_new = min(max(s - d1 / d2, lo), hi)
@@ -428,7 +434,7 @@ class AxisymmetricDynamics:
                     s = s_new
                     break
                 s = s_new
-            bv = float(g.eval_even(coef, np.array([s]))[0]) if np.isfinite(s) else -1.0
+            bv = at(s) if np.isfinite(s) else -1.0
             rs = float(np.sqrt(2 * bv)) if bv > 0 else float(r[j])
             out.append(sign * max(sign * rs, sign * float(r[j])))
         return out[0], out[1]

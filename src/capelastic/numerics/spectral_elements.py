@@ -50,7 +50,8 @@ CLAMP_RATIO = 0.25
 
 
 class ElementGrid:
-    r"""K spectral elements of degree p on :math:`s \in [0, \pi]` (see the module docstring): equal,
+    r"""K spectral elements of degree p on :math:`s \in [0, \pi]` (or :math:`[0, 2\pi]`, a whole
+    period, ``right="none"``; see the module docstring): equal,
     but graded geometrically at a clamped end, or the element ends ``edges`` of a locally refined
     grid.
 
@@ -319,7 +320,7 @@ class ElementGrid:
         """(element index, local coordinate x in [-1, 1]) of the points s.  A point on an element
         end belongs to the element on its right -- or, with ``toward`` (points of the same shape),
         to the element on the side of its ``toward`` point; "on" an end then means within 64 ulp
-        of pi (a point mapped through the discrete map and back lands an ulp or two off; a shifted
+        of the span (a point mapped through the discrete map and back lands an ulp or two off; a shifted
         coordinate is no remedy: on a small element the shift can be below the float spacing)."""
         s = np.asarray(s, dtype=float)
         e = np.searchsorted(self.edges, s, side="right") - 1
