@@ -15,8 +15,8 @@ read back.
 Run time (2 cores, 2026-12-18, with another job on the second core): 691 s to t = 400 (431
 steps, 20 refinement events, final N = 872).  Four beads grow, three of them coalesce at
 t ~ 120-135, two remain; the thread ends at r_min 0.23232 against the single wavelength's
-0.23349 (the beads are not all alike: r_max 2.85 against 2.04).  ``--quick`` (alpha = 10, two wavelengths, a 5 % start, to t = 60, about 15 s) is
-what the tests use.
+0.23349 (the beads are not all alike: r_max 2.85 against 2.04).  ``--quick`` (alpha = 10, two
+wavelengths, a 5 % start, to t = 60, about 15 s) is what the tests use.
 
 Usage:  python examples/long_periodic_thread.py [out.png] [--quick]
 """

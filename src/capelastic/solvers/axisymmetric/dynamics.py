@@ -77,8 +77,9 @@ REFINE_FRACTION = 0.1
 #: ... and in the same event neighbouring equal elements whose tails are both below this fraction
 #: of space_tol are merged.
 COARSEN_FRACTION = 3e-4
-#: Smallest element (in s, of [0, pi] or a whole period's [0, 2 pi]) a refinement may make: below it the derivative operators
-#: (scale 2/h) amplify rounding by more than 1e6 and the corner's slow decay is the likely cause.
+#: Smallest element (in s, of [0, pi] or a whole period's [0, 2 pi]) a refinement may make: below
+#: it the derivative operators (scale 2/h) amplify rounding by more than 1e6 and the corner's slow
+#: decay is the likely cause.
 MIN_ELEMENT = 1e-6
 _DIAG_SPEC = {
     "t": ("sqrt(rho h0^3/gamma)", "time after each accepted step"),
