@@ -252,7 +252,6 @@ class Run:
     def snapshot(self, t, y) -> tuple:
         c, d = self.cell, self.dyn
         x = d.x_of(y)
-        L = c.L
         zo = np.linspace(0.0, c.Z_end, N_Z_OUT)
         fe = FieldEvaluator(c, x, t=[1.0])
         s = fe.solve_z(zo)
@@ -589,7 +588,7 @@ def _raise_n(run: Run, y, J_tol, n_max, t, step, remaps: list):
     remaps.append(rec)
     if jd["max"] > J_tol and cur.n < n_max:  # kept a raise, declined the next one: record that too
         remaps.append({"t": float(t), "step": int(step), "from": [cur.n, cur.N], "radial": True, "J_before": jd,
-                    "declined": True, "trial": [n, cur.N], "J_trial": jnew})
+                       "declined": True, "trial": [n, cur.N], "J_trial": jnew})
     return cur, ycur
 
 
