@@ -11,6 +11,17 @@ settings.register_profile("ce", deadline=None, print_blob=True, derandomize=True
 settings.register_profile("explore", deadline=None, print_blob=True)
 settings.load_profile(os.environ.get("CAPELASTIC_HYPOTHESIS", "ce"))
 
+# The default run is spread over the cores by pytest-xdist (pyproject's addopts): one BLAS thread per
+# worker, so that two workers on two cores do not run four threads between them.
+# (The variables hold where numpy is not yet loaded, threadpoolctl where it is.)
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(_var, "1")
+    import numpy  # noqa: F401  (loads BLAS, so that the limit below finds it)
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1)
+
 # One kernel cache per test session: tests see cold-then-warm behaviour and never touch the user's.
 if "CAPELASTIC_CACHE_DIR" not in os.environ:
     os.environ["CAPELASTIC_CACHE_DIR"] = tempfile.mkdtemp(prefix="capelastic-cache-")

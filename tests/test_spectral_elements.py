@@ -434,7 +434,7 @@ def test_whole_period_elements_follow_a_random_start_to_the_periodic_state_at_al
         zz = np.mod(r.z_out - c, L)
         return r.h - ref.h(np.where(zz > L / 2, L - zz, zz))
 
-    cs = np.linspace(0.0, L, 2001)
+    cs = np.linspace(0.0, L, 257)  # spacing L/256, well inside the bead's width; refined below
     c0 = cs[int(np.argmin([np.sum(misfit(c) ** 2) for c in cs]))]
     c = minimize_scalar(lambda c: float(np.sum(misfit(c) ** 2)), bounds=(c0 - cs[1], c0 + cs[1]), method="bounded",
                         options={"xatol": 1e-12}).x
