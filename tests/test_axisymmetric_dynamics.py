@@ -934,3 +934,44 @@ def test_whole_period_random_start_follows_the_thread_to_the_periodic_state(nh10
     err = max(abs(r.final_r_min - ref.r_min), abs(r.final_r_max - ref.r_max))
     assert err < r.error_estimate <= 1e-5
     assert np.abs(r.volume - L).max() < 1e-10 * L
+
+
+def test_restart_step_predicts_the_error_of_the_bdf1_step():
+    """``restart_step`` sizes the BDF1 step that restarts the BDF2 history after a grid event from
+    the state's acceleration (the controller's BDF1 estimate h/2 (v1 - v0) ~ h^2/2 |a|, target
+    0.5): from a start whose capillary pressure accelerates the thread, one BDF1 step of that size
+    passes the error test with an estimate near the target, one of four times that size fails it,
+    and a quarter of it has a 16x smaller estimate (the h^2 law)."""
+    from capelastic.numerics import bdf2
+    from capelastic.results.axisymmetric_evolution import DIAG_NAMES
+    from capelastic.solvers.axisymmetric import dynamics as D
+
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    L = 2 * np.pi / m.fastest_mode(1.0).q
+    run, y0 = D._initial_run(m, 1.0, L, 6, 32, 0.05, 1, None, 1e-4, 256)
+    rtol, atol = 1e-4, 1e-9
+    dyn = run.dyn
+
+    def steps(y, step, k):
+        """k steps of the controller from y with no history (the first one BDF1)."""
+        yn, ym1, yJ = y.copy(), y.copy(), y.copy()
+        tinfo, iinfo = np.array([0.0, 0.0, step, 0.0]), np.zeros(5, dtype=np.int64)
+        iinfo[0] = 1  # only yn: the first step is BDF1
+        buf = np.zeros((k, len(DIAG_NAMES)))
+        status, rows = bdf2.advance(*run.callbacks(), np.zeros(1), np.zeros(1, dtype=np.int64), dyn.mass,
+                                    dyn.steady_mask, dyn.error_mask, np.zeros(dyn.n, dtype=np.int64), yn, ym1, yJ,
+                                    tinfo, iinfo, np.inf, np.inf, k, rtol, atol, 0.0, 0.0, 1e-6, buf)
+        assert rows == k
+        return yn, int(iinfo[2]), float(buf[0, 1]), float(buf[0, -1])
+
+    # the start is at rest with a = 0 (no a-priori step); ten steps later the thread accelerates
+    assert D.restart_step(dyn, y0, rtol, atol) == np.inf
+    y, *_ = steps(y0, 1e-2, 10)
+    h = D.restart_step(dyn, y, rtol, atol)
+    assert 0 < h < np.inf
+    _, rejected, taken, err = steps(y, h, 1)
+    assert rejected == 0 and taken == h and abs(err / 0.5 - 1) < 0.2  # measured 0.487
+    _, rejected4, taken4, _ = steps(y, 4 * h, 1)
+    assert rejected4 >= 1 and taken4 < 4 * h
+    _, _, _, err_quarter = steps(y, h / 4, 1)
+    assert abs(16 * err_quarter / err - 1) < 0.2  # the h^2 law it rests on (measured 1.02)

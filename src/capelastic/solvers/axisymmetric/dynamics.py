@@ -360,6 +360,25 @@ def _map_on(run: Run, y, t, tails):
     return None, errors
 
 
+def restart_step(dyn, y, rtol: float, atol: float, target: float = 0.5) -> float:
+    r"""The step that the BDF1 step restarting the history after a grid event can take, a priori.
+
+    The controller's BDF1 error estimate on the positions is :math:`\tfrac h2(v_{n+1} - v_n)
+    \approx \tfrac{h^2}2 a_n`, with the acceleration :math:`a_n` part of the state, so a step
+
+    .. math:: h = \sqrt{2\,\mathrm{target}/\|a_n\|},\qquad
+              \|a\| = \mathrm{rms}\big(a_k/(\mathrm{atol} + \mathrm{rtol}\,|u_k|)\big),
+
+    has the estimate ``target`` (< 1: accepted).  The step the BDF2 controller had chosen is
+    sized for BDF2's h^3 error and is usually far too long for BDF1: measured on the Fig. 1 run at
+    alpha = 10, every restart was rejected once or twice (errors 2.6-7.2) before this bound.
+    Returns inf for a state at rest."""
+    a = y[dyn.sa]
+    sc = atol + rtol * np.abs(y[dyn.su])
+    W = float(np.sqrt(np.mean((a / sc) ** 2)))
+    return np.inf if W == 0.0 else float(np.sqrt(2.0 * target / W))
+
+
 def _transferred(run: Run, new: Run, y):
     """``run.transfer_to(new, y)``, or None where the interpolated state leaves the material's
     domain (measured: Gent Jm = 10 at alpha = 815 beyond locking on the coarser grid of a rebuild:
@@ -967,6 +986,8 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                     ym1, yJ = yn.copy(), yn.copy()
                     iinfo[0] = 1  # restart the BDF2 history (one BDF1 step) on the new grid
                     tinfo[3] = 0.0
+                    if dt_fixed <= 0.0:
+                        tinfo[2] = min(tinfo[2], restart_step(run.dyn, yn, float(rtol), float(atol)))
                     if status == 2:
                         status = 0
                 if status in (1, 2):
