@@ -975,3 +975,47 @@ def test_restart_step_predicts_the_error_of_the_bdf1_step():
     assert rejected4 >= 1 and taken4 < 4 * h
     _, _, _, err_quarter = steps(y, h / 4, 1)
     assert abs(16 * err_quarter / err - 1) < 0.2  # the h^2 law it rests on (measured 1.02)
+
+
+def test_newton_matrix_is_factored_at_the_predictor():
+    """The shared controller factors its Newton matrix at the step's predictor, which is closer to
+    the step's solution than the last accepted state (the Hermite predictor's error is O(h^3),
+    y_{n+1} - y_n is O(h)): at every fresh factorisation of a transient the factored positions
+    are at least 4x closer to the accepted solution than y_n, down to 500x (on the slow phase of the Fig. 1
+    run the matrix at y_n made Newton fail at every step of the controller's size,
+    docs/benchmarks.md)."""
+    from capelastic.numerics import bdf2
+    from capelastic.results.axisymmetric_evolution import DIAG_NAMES
+    from capelastic.solvers.axisymmetric import dynamics as D
+
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    L = 2 * np.pi / m.fastest_mode(1.0).q
+    run, y0 = D._initial_run(m, 1.0, L, 6, 32, 0.05, 1, None, 1e-4, 256)
+    dyn = run.dyn
+    rhs, factor, solve, diag, project = run.callbacks()
+    events = []
+
+    def spy_factor(y, out, w, iw):
+        events.append(("factor", y.copy()))
+        return factor(y, out, w, iw)
+
+    def spy_project(y, yprev, w, iw):
+        events.append(("accept", y.copy(), yprev.copy()))
+        return project(y, yprev, w, iw)
+
+    yn, ym1, yJ = y0.copy(), y0.copy(), y0.copy()
+    tinfo, iinfo = np.array([0.0, 0.0, 1e-2, 0.0]), np.zeros(5, dtype=np.int64)
+    iinfo[0] = 1
+    buf = np.zeros((40, len(DIAG_NAMES)))
+    status, rows = bdf2.advance(rhs, spy_factor, solve, diag, spy_project, np.zeros(1), np.zeros(1, dtype=np.int64),
+                                dyn.mass, dyn.steady_mask, dyn.error_mask, np.zeros(dyn.n, dtype=np.int64), yn, ym1,
+                                yJ, tinfo, iinfo, np.inf, np.inf, 40, 1e-4, 1e-9, 0.0, 0.0, 3e-2, buf)
+    assert rows == 40
+    ratios = []
+    for k, ev in enumerate(events[:-1]):
+        nxt = events[k + 1]
+        if ev[0] == "factor" and nxt[0] == "accept" and k > 0:  # a fresh matrix, then that step accepted
+            yJ_, (ynew, yold) = ev[1], nxt[1:]
+            ratios.append(np.abs(yJ_[dyn.su] - ynew[dyn.su]).max() / np.abs(yold[dyn.su] - ynew[dyn.su]).max())
+    # measured 0.18 at the first (the history barely started) falling to 2e-3; at y_n it is 1
+    assert len(ratios) >= 3 and max(ratios) < 0.25 and min(ratios) < 0.01, ratios

@@ -16,7 +16,8 @@ RMS norm :math:`\|e_k/(\mathrm{atol} + \mathrm{rtol}\max(|y_k|, |y_{n,k}|))\|`.
 
 Newton.  Simplified Newton with the matrix :math:`cM - J(y_J)`, :math:`c = a_0/h`, reused over
 iterations and steps while :math:`c` stays within 30 % of the factored :math:`c_J` and Newton
-converges fast; rebuilt at the last accepted state otherwise.  :math:`(y_J, c_J)` are part of the
+converges fast; rebuilt otherwise, at the predictor of the step (at the last accepted state
+where the predictor is outside the equations' domain).  :math:`(y_J, c_J)` are part of the
 checkpointed state, so a restart rebuilds the same matrix and continues bit for bit.
 
 One controller, two modes.  :func:`advance` is written once.  ``advance_compiled`` is the same
@@ -226,12 +227,19 @@ def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, emask, c
         fresh = False
         gJ = tinfo[3]
         if gJ <= 0.0 or abs(c / gJ - 1.0) > 0.3:
-            copy_into(yn, yJ)
+            # the matrix at the predictor, not at y_n: it is closer to the solution (measured on the
+            # full dynamics' slow phase, h = 7: at y_n the second correction exceeded the first and
+            # the step failed; at the predictor Newton contracted 200x per iteration)
+            copy_into(yp, yJ)
             tinfo[3] = c
             iinfo[4] += 1
             fresh = True
             cbuf[0] = c
-            if pcall(factor, yJ, cbuf, w, iw) == 0:
+            ok = pcall(factor, yJ, cbuf, w, iw)
+            if ok == 0:
+                copy_into(yn, yJ)  # a predictor outside the equations' domain: the last state
+                ok = pcall(factor, yJ, cbuf, w, iw)
+            if ok == 0:
                 tinfo[3] = 0.0
                 iinfo[2] += 1
                 if dt_fixed > 0.0:
