@@ -16,8 +16,9 @@ settings.load_profile(os.environ.get("CAPELASTIC_HYPOTHESIS", "ce"))
 # (The variables hold where numpy is not yet loaded, threadpoolctl where it is.)
 if os.environ.get("PYTEST_XDIST_WORKER"):
     for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-        os.environ.setdefault(_var, "1")
+        os.environ[_var] = "1"  # also over a value set outside: scipy loads its own OpenBLAS later
     import numpy  # noqa: F401  (loads BLAS, so that the limit below finds it)
+    import scipy.linalg  # noqa: F401  (scipy's OpenBLAS too)
     from threadpoolctl import threadpool_limits
 
     threadpool_limits(1)

@@ -981,7 +981,7 @@ def test_newton_matrix_is_factored_at_the_predictor():
     """The shared controller factors its Newton matrix at the step's predictor, which is closer to
     the step's solution than the last accepted state (the Hermite predictor's error is O(h^3),
     y_{n+1} - y_n is O(h)): at every fresh factorisation of a transient the factored positions
-    are at least 4x closer to the accepted solution than y_n, down to 500x (on the slow phase of the Fig. 1
+    are at least 4x closer to the accepted solution than y_n (measured 5-500x) (on the slow phase of the Fig. 1
     run the matrix at y_n made Newton fail at every step of the controller's size,
     docs/benchmarks.md)."""
     from capelastic.numerics import bdf2
@@ -1019,3 +1019,64 @@ def test_newton_matrix_is_factored_at_the_predictor():
             ratios.append(np.abs(yJ_[dyn.su] - ynew[dyn.su]).max() / np.abs(yold[dyn.su] - ynew[dyn.su]).max())
     # measured 0.18 at the first (the history barely started) falling to 2e-3; at y_n it is 1
     assert len(ratios) >= 3 and max(ratios) < 0.25 and min(ratios) < 0.01, ratios
+
+
+def test_a_matrix_that_cannot_be_factored_at_the_predictor_is_factored_at_the_last_state():
+    """Where the factorisation at the predictor fails (here made to fail once, at the second fresh
+    factorisation), the controller factors at y_n, keeps going, and a run resumed from the
+    state it then holds (y_J = y_n, c_J) continues bit for bit."""
+    from capelastic.numerics import bdf2
+    from capelastic.results.axisymmetric_evolution import DIAG_NAMES
+    from capelastic.solvers.axisymmetric import dynamics as D
+
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    L = 2 * np.pi / m.fastest_mode(1.0).q
+    run, y0 = D._initial_run(m, 1.0, L, 6, 32, 0.05, 1, None, 1e-4, 256)
+    dyn = run.dyn
+    rhs, factor, solve, diag, project = run.callbacks()
+    seen = []
+
+    def failing_once(y, out, w, iw):
+        seen.append(y.copy())
+        return 0 if len(seen) == 2 else factor(y, out, w, iw)
+
+    def go(fac, state, k):
+        yn, ym1, yJ, tinfo, iinfo = (a.copy() for a in state)
+        buf = np.zeros((k, len(DIAG_NAMES)))
+        bdf2.advance(rhs, fac, solve, diag, project, np.zeros(1), np.zeros(1, dtype=np.int64), dyn.mass,
+                     dyn.steady_mask, dyn.error_mask, np.zeros(dyn.n, dtype=np.int64), yn, ym1, yJ, tinfo, iinfo,
+                     np.inf, np.inf, k, 1e-4, 1e-9, 0.0, 0.0, 3e-2, buf)
+        return (yn, ym1, yJ, tinfo, iinfo), buf
+
+    start = (y0, y0, y0, np.array([0.0, 0.0, 1e-2, 0.0]), np.array([1, 0, 0, 0, 0], dtype=np.int64))
+    state, _ = go(failing_once, start, 40)
+    assert len(seen) >= 4 and not np.array_equal(seen[1], seen[2])  # the predictor, then y_n
+    plain, _ = go(factor, start, 40)
+    assert int(state[4][2]) == int(plain[4][2])  # no step rejected for it (the plain run's rejections)
+    assert np.abs(state[0] - plain[0]).max() < 1e-6  # the same steps, to the Newton tolerance
+    a, buf_a = go(factor, state, 10)
+    b, buf_b = go(factor, tuple(x.copy() for x in state), 10)
+    assert np.array_equal(a[0], b[0]) and np.array_equal(buf_a, buf_b)
+
+
+def test_the_step_after_each_grid_event_is_bounded_by_the_restart_step(nh10, monkeypatch):
+    """evolve calls restart_step once per grid event, on the new grid's state, and the next step
+    is at most that long; with a fixed dt it is never called."""
+    from capelastic.solvers.axisymmetric import dynamics as D
+
+    real, calls = D.restart_step, []
+
+    def spy(dyn, y, rtol, atol, target=0.5):
+        calls.append((dyn.n, real(dyn, y, rtol, atol, target)))
+        return calls[-1][1]
+
+    monkeypatch.setattr(D, "restart_step", spy)
+    r = nh10.evolve(**_RESTART_KW)
+    assert r.remaps and len(calls) == len(r.remaps)
+    for rec, (n_unknowns, h) in zip(r.remaps, calls):
+        assert 0 < h < np.inf
+        j = int(np.searchsorted(r.t, rec["t"]))  # the row of the step that ended at the event
+        assert r.t[j] == rec["t"] and r.dt[j + 1] <= h * (1 + 1e-12)  # the first step on the new grid
+    calls.clear()
+    r = nh10.evolve(**dict(_RESTART_KW, dt=0.05))
+    assert r.remaps and not calls

@@ -175,8 +175,10 @@ def kernel_module(kind: str, key_parts: Sequence[str], build: Callable[[], tuple
         kernels, par_symbols = build()
         src = HEADER.format(kind=kind, key="|".join(key_parts), params=[s.name for s in par_symbols])
         src += render_kernels(kernels, par_symbols)
-        _write_atomic(path, src)
+        # the hash first: a concurrent process (pytest-xdist workers, joblib sweeps) that finds the
+        # module then always finds its hash too, instead of taking it for a damaged file
         _write_atomic(sha_path, hashlib.sha256(src.encode()).hexdigest() + "\n")
+        _write_atomic(path, src)
         generated = True
     t1 = time.perf_counter()
     spec = importlib.util.spec_from_file_location(modname, path)

@@ -17,7 +17,8 @@ RMS norm :math:`\|e_k/(\mathrm{atol} + \mathrm{rtol}\max(|y_k|, |y_{n,k}|))\|`.
 Newton.  Simplified Newton with the matrix :math:`cM - J(y_J)`, :math:`c = a_0/h`, reused over
 iterations and steps while :math:`c` stays within 30 % of the factored :math:`c_J` and Newton
 converges fast; rebuilt otherwise, at the predictor of the step (at the last accepted state
-where the predictor is outside the equations' domain).  :math:`(y_J, c_J)` are part of the
+where the matrix cannot be factored at a predictor inside the equations' domain; a predictor
+outside it rejects the step, as Newton starts there).  :math:`(y_J, c_J)` are part of the
 checkpointed state, so a restart rebuilds the same matrix and continues bit for bit.
 
 One controller, two modes.  :func:`advance` is written once.  ``advance_compiled`` is the same
@@ -237,8 +238,12 @@ def advance(rhs, factor, solve, diagnostics, project, w, iw, md, smask, emask, c
             cbuf[0] = c
             ok = pcall(factor, yJ, cbuf, w, iw)
             if ok == 0:
-                copy_into(yn, yJ)  # a predictor outside the equations' domain: the last state
-                ok = pcall(factor, yJ, cbuf, w, iw)
+                copy_into(yn, yJ)
+                # Newton starts at the predictor: one outside the equations' domain fails the
+                # step whatever the matrix; one inside it with a matrix that cannot be factored
+                # there gets the matrix at the last state
+                if pcall(rhs, yp, fy, w, iw) != 0:
+                    ok = pcall(factor, yJ, cbuf, w, iw)
             if ok == 0:
                 tinfo[3] = 0.0
                 iinfo[2] += 1

@@ -372,7 +372,8 @@ def restart_step(dyn, y, rtol: float, atol: float, target: float = 0.5) -> float
     has the estimate ``target`` (< 1: accepted).  The step the BDF2 controller had chosen is
     sized for BDF2's h^3 error and is usually far too long for BDF1: measured on the Fig. 1 run at
     alpha = 10, every restart was rejected once or twice (errors 2.6-7.2) before this bound.
-    Returns inf for a state at rest."""
+    Returns inf where the state's acceleration is zero (a state at rest, or the start of a run,
+    whose a is not yet solved for)."""
     a = y[dyn.sa]
     sc = atol + rtol * np.abs(y[dyn.su])
     W = float(np.sqrt(np.mean((a / sc) ** 2)))
@@ -987,7 +988,9 @@ def evolve(model, *, Oh, length, n=None, N=None, n_r=None, n_z=None, boundary="p
                     iinfo[0] = 1  # restart the BDF2 history (one BDF1 step) on the new grid
                     tinfo[3] = 0.0
                     if dt_fixed <= 0.0:
-                        tinfo[2] = min(tinfo[2], restart_step(run.dyn, yn, float(rtol), float(atol)))
+                        h_restart = restart_step(run.dyn, yn, float(rtol), float(atol))
+                        if np.isfinite(h_restart) and h_restart > 0.0:
+                            tinfo[2] = min(tinfo[2], h_restart)
                     if status == 2:
                         status = 0
                 if status in (1, 2):
