@@ -936,44 +936,62 @@ def test_whole_period_random_start_follows_the_thread_to_the_periodic_state(nh10
     assert np.abs(r.volume - L).max() < 1e-10 * L
 
 
+def _cell_start():
+    """The controller tests' case: a periodic alpha = 10 cell (Fourier, n = 6, N = 32) from a 5 %
+    mode-1 start at rest; returns (run, y0)."""
+    from capelastic.solvers.axisymmetric import dynamics as D
+
+    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
+    L = 2 * np.pi / m.fastest_mode(1.0).q
+    return D._initial_run(m, 1.0, L, 6, 32, 0.05, 1, None, 1e-4, 256)
+
+
+def _no_history(y, dt):
+    """A controller state (yn, ym1, yJ, tinfo, iinfo) at y with no history and no matrix."""
+    return y, y, y, np.array([0.0, 0.0, dt, 0.0]), np.array([1, 0, 0, 0, 0], dtype=np.int64)
+
+
+def _advance(run, state, k, callbacks=None, rtol=1e-4, newton_tol=3e-2):
+    """k steps of the shared controller from copies of ``state`` with the run's callbacks (or
+    those given); returns the new state and the k diagnostics rows (t, dt, ..., error)."""
+    from capelastic.numerics import bdf2
+    from capelastic.results.axisymmetric_evolution import DIAG_NAMES
+
+    dyn = run.dyn
+    yn, ym1, yJ, tinfo, iinfo = (np.array(a, copy=True) for a in state)
+    buf = np.zeros((k, len(DIAG_NAMES)))
+    _, rows = bdf2.advance(*(callbacks or run.callbacks()), np.zeros(1), np.zeros(1, dtype=np.int64), dyn.mass,
+                           dyn.steady_mask, dyn.error_mask, np.zeros(dyn.n, dtype=np.int64), yn, ym1, yJ, tinfo,
+                           iinfo, np.inf, np.inf, k, rtol, 1e-9, 0.0, 0.0, newton_tol, buf)
+    assert rows == k
+    return (yn, ym1, yJ, tinfo, iinfo), buf
+
+
 def test_restart_step_predicts_the_error_of_the_bdf1_step():
     """``restart_step`` sizes the BDF1 step that restarts the BDF2 history after a grid event from
     the state's acceleration (the controller's BDF1 estimate h/2 (v1 - v0) ~ h^2/2 |a|, target
     0.5): from a start whose capillary pressure accelerates the thread, one BDF1 step of that size
     passes the error test with an estimate near the target, one of four times that size fails it,
     and a quarter of it has a 16x smaller estimate (the h^2 law)."""
-    from capelastic.numerics import bdf2
-    from capelastic.results.axisymmetric_evolution import DIAG_NAMES
     from capelastic.solvers.axisymmetric import dynamics as D
 
-    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
-    L = 2 * np.pi / m.fastest_mode(1.0).q
-    run, y0 = D._initial_run(m, 1.0, L, 6, 32, 0.05, 1, None, 1e-4, 256)
+    run, y0 = _cell_start()
     rtol, atol = 1e-4, 1e-9
-    dyn = run.dyn
 
-    def steps(y, step, k):
-        """k steps of the controller from y with no history (the first one BDF1)."""
-        yn, ym1, yJ = y.copy(), y.copy(), y.copy()
-        tinfo, iinfo = np.array([0.0, 0.0, step, 0.0]), np.zeros(5, dtype=np.int64)
-        iinfo[0] = 1  # only yn: the first step is BDF1
-        buf = np.zeros((k, len(DIAG_NAMES)))
-        status, rows = bdf2.advance(*run.callbacks(), np.zeros(1), np.zeros(1, dtype=np.int64), dyn.mass,
-                                    dyn.steady_mask, dyn.error_mask, np.zeros(dyn.n, dtype=np.int64), yn, ym1, yJ,
-                                    tinfo, iinfo, np.inf, np.inf, k, rtol, atol, 0.0, 0.0, 1e-6, buf)
-        assert rows == k
-        return yn, int(iinfo[2]), float(buf[0, 1]), float(buf[0, -1])
+    def bdf1(y, step):  # one step with no history: (rejections, the step taken, its error estimate)
+        state, buf = _advance(run, _no_history(y, step), 1, newton_tol=1e-6)
+        return int(state[4][2]), float(buf[0, 1]), float(buf[0, -1])
 
     # the start is at rest with a = 0 (no a-priori step); ten steps later the thread accelerates
-    assert D.restart_step(dyn, y0, rtol, atol) == np.inf
-    y, *_ = steps(y0, 1e-2, 10)
-    h = D.restart_step(dyn, y, rtol, atol)
+    assert D.restart_step(run.dyn, y0, rtol, atol) == np.inf
+    y = _advance(run, _no_history(y0, 1e-2), 10, newton_tol=1e-6)[0][0]
+    h = D.restart_step(run.dyn, y, rtol, atol)
     assert 0 < h < np.inf
-    _, rejected, taken, err = steps(y, h, 1)
+    rejected, taken, err = bdf1(y, h)
     assert rejected == 0 and taken == h and abs(err / 0.5 - 1) < 0.2  # measured 0.487
-    _, rejected4, taken4, _ = steps(y, 4 * h, 1)
+    rejected4, taken4, _ = bdf1(y, 4 * h)
     assert rejected4 >= 1 and taken4 < 4 * h
-    _, _, _, err_quarter = steps(y, h / 4, 1)
+    err_quarter = bdf1(y, h / 4)[2]
     assert abs(16 * err_quarter / err - 1) < 0.2  # the h^2 law it rests on (measured 1.02)
 
 
@@ -981,17 +999,11 @@ def test_newton_matrix_is_factored_at_the_predictor():
     """The shared controller factors its Newton matrix at the step's predictor, which is closer to
     the step's solution than the last accepted state (the Hermite predictor's error is O(h^3),
     y_{n+1} - y_n is O(h)): at every fresh factorisation of a transient the factored positions
-    are at least 4x closer to the accepted solution than y_n (measured 5-500x) (on the slow phase of the Fig. 1
-    run the matrix at y_n made Newton fail at every step of the controller's size,
+    are at least 4x closer to the accepted solution than y_n (measured 5-500x; on the slow phase
+    of the Fig. 1 run the matrix at y_n made Newton fail at every step of the controller's size,
     docs/benchmarks.md)."""
-    from capelastic.numerics import bdf2
-    from capelastic.results.axisymmetric_evolution import DIAG_NAMES
-    from capelastic.solvers.axisymmetric import dynamics as D
-
-    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
-    L = 2 * np.pi / m.fastest_mode(1.0).q
-    run, y0 = D._initial_run(m, 1.0, L, 6, 32, 0.05, 1, None, 1e-4, 256)
-    dyn = run.dyn
+    run, y0 = _cell_start()
+    su = run.dyn.su
     rhs, factor, solve, diag, project = run.callbacks()
     events = []
 
@@ -1003,36 +1015,23 @@ def test_newton_matrix_is_factored_at_the_predictor():
         events.append(("accept", y.copy(), yprev.copy()))
         return project(y, yprev, w, iw)
 
-    yn, ym1, yJ = y0.copy(), y0.copy(), y0.copy()
-    tinfo, iinfo = np.array([0.0, 0.0, 1e-2, 0.0]), np.zeros(5, dtype=np.int64)
-    iinfo[0] = 1
-    buf = np.zeros((40, len(DIAG_NAMES)))
-    status, rows = bdf2.advance(rhs, spy_factor, solve, diag, spy_project, np.zeros(1), np.zeros(1, dtype=np.int64),
-                                dyn.mass, dyn.steady_mask, dyn.error_mask, np.zeros(dyn.n, dtype=np.int64), yn, ym1,
-                                yJ, tinfo, iinfo, np.inf, np.inf, 40, 1e-4, 1e-9, 0.0, 0.0, 3e-2, buf)
-    assert rows == 40
+    _advance(run, _no_history(y0, 1e-2), 40, callbacks=(rhs, spy_factor, solve, diag, spy_project))
     ratios = []
     for k, ev in enumerate(events[:-1]):
         nxt = events[k + 1]
         if ev[0] == "factor" and nxt[0] == "accept" and k > 0:  # a fresh matrix, then that step accepted
             yJ_, (ynew, yold) = ev[1], nxt[1:]
-            ratios.append(np.abs(yJ_[dyn.su] - ynew[dyn.su]).max() / np.abs(yold[dyn.su] - ynew[dyn.su]).max())
+            ratios.append(np.abs(yJ_[su] - ynew[su]).max() / np.abs(yold[su] - ynew[su]).max())
     # measured 0.18 at the first (the history barely started) falling to 2e-3; at y_n it is 1
     assert len(ratios) >= 3 and max(ratios) < 0.25 and min(ratios) < 0.01, ratios
 
 
 def test_a_matrix_that_cannot_be_factored_at_the_predictor_is_factored_at_the_last_state():
     """Where the factorisation at the predictor fails (here made to fail once, at the second fresh
-    factorisation), the controller factors at y_n, keeps going, and a run resumed from the
-    state it then holds (y_J = y_n, c_J) continues bit for bit."""
-    from capelastic.numerics import bdf2
-    from capelastic.results.axisymmetric_evolution import DIAG_NAMES
-    from capelastic.solvers.axisymmetric import dynamics as D
-
-    m = ce.AxisymmetricModel(ce.NeoHookean(), 10.0)
-    L = 2 * np.pi / m.fastest_mode(1.0).q
-    run, y0 = D._initial_run(m, 1.0, L, 6, 32, 0.05, 1, None, 1e-4, 256)
-    dyn = run.dyn
+    factorisation), the controller factors at y_n and keeps going with the plain run's
+    rejections, and a run resumed from the state it holds after 40 steps continues bit for bit
+    as the uninterrupted one."""
+    run, y0 = _cell_start()
     rhs, factor, solve, diag, project = run.callbacks()
     seen = []
 
@@ -1040,23 +1039,16 @@ def test_a_matrix_that_cannot_be_factored_at_the_predictor_is_factored_at_the_la
         seen.append(y.copy())
         return 0 if len(seen) == 2 else factor(y, out, w, iw)
 
-    def go(fac, state, k):
-        yn, ym1, yJ, tinfo, iinfo = (a.copy() for a in state)
-        buf = np.zeros((k, len(DIAG_NAMES)))
-        bdf2.advance(rhs, fac, solve, diag, project, np.zeros(1), np.zeros(1, dtype=np.int64), dyn.mass,
-                     dyn.steady_mask, dyn.error_mask, np.zeros(dyn.n, dtype=np.int64), yn, ym1, yJ, tinfo, iinfo,
-                     np.inf, np.inf, k, 1e-4, 1e-9, 0.0, 0.0, 3e-2, buf)
-        return (yn, ym1, yJ, tinfo, iinfo), buf
-
-    start = (y0, y0, y0, np.array([0.0, 0.0, 1e-2, 0.0]), np.array([1, 0, 0, 0, 0], dtype=np.int64))
-    state, _ = go(failing_once, start, 40)
+    start = _no_history(y0, 1e-2)
+    state, _ = _advance(run, start, 40, callbacks=(rhs, failing_once, solve, diag, project))
     assert len(seen) >= 4 and not np.array_equal(seen[1], seen[2])  # the predictor, then y_n
-    plain, _ = go(factor, start, 40)
+    plain, _ = _advance(run, start, 40)
     assert int(state[4][2]) == int(plain[4][2])  # no step rejected for it (the plain run's rejections)
     assert np.abs(state[0] - plain[0]).max() < 1e-6  # the same steps, to the Newton tolerance
-    a, buf_a = go(factor, state, 10)
-    b, buf_b = go(factor, tuple(x.copy() for x in state), 10)
-    assert np.array_equal(a[0], b[0]) and np.array_equal(buf_a, buf_b)
+    resumed, buf_resumed = _advance(run, state, 10)  # a new call refactors at the (y_J, c_J) it holds
+    seen.clear()
+    full, buf_full = _advance(run, start, 50, callbacks=(rhs, failing_once, solve, diag, project))
+    assert np.array_equal(resumed[0], full[0]) and np.array_equal(buf_resumed, buf_full[40:])
 
 
 def test_the_step_after_each_grid_event_is_bounded_by_the_restart_step(nh10, monkeypatch):
