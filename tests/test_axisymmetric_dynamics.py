@@ -1052,20 +1052,20 @@ def test_a_matrix_that_cannot_be_factored_at_the_predictor_is_factored_at_the_la
 
 
 def test_the_step_after_each_grid_event_is_bounded_by_the_restart_step(nh10, monkeypatch):
-    """evolve calls restart_step once per grid event, on the new grid's state, and the next step
-    is at most that long; with a fixed dt it is never called."""
+    """evolve calls restart_step once per grid event, and the next step is at most that long;
+    with a fixed dt it is never called."""
     from capelastic.solvers.axisymmetric import dynamics as D
 
     real, calls = D.restart_step, []
 
     def spy(dyn, y, rtol, atol, target=0.5):
-        calls.append((dyn.n, real(dyn, y, rtol, atol, target)))
-        return calls[-1][1]
+        calls.append(real(dyn, y, rtol, atol, target))
+        return calls[-1]
 
     monkeypatch.setattr(D, "restart_step", spy)
     r = nh10.evolve(**_RESTART_KW)
     assert r.remaps and len(calls) == len(r.remaps)
-    for rec, (n_unknowns, h) in zip(r.remaps, calls):
+    for rec, h in zip(r.remaps, calls):
         assert 0 < h < np.inf
         j = int(np.searchsorted(r.t, rec["t"]))  # the row of the step that ended at the event
         assert r.t[j] == rec["t"] and r.dt[j + 1] <= h * (1 + 1e-12)  # the first step on the new grid
