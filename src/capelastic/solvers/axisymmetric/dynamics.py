@@ -374,9 +374,9 @@ def restart_step(dyn, y, rtol: float, atol: float, target: float = 0.5) -> float
     alpha = 10, every restart was rejected once or twice (errors 2.6-7.2) before this bound.
     Returns inf where the state's acceleration is zero (a state at rest, or the start of a run,
     whose a is not yet solved for)."""
-    a = y[dyn.sa]
-    sc = atol + rtol * np.abs(y[dyn.su])
-    W = float(np.sqrt(np.mean((a / sc) ** 2)))
+    x = np.zeros_like(y)
+    x[dyn.su] = y[dyn.sa]  # a on the position rows: the controller's own norm of its estimate
+    W = float(bdf2.wnorm(x, y, y, dyn.error_mask, rtol, atol))
     return np.inf if W == 0.0 else float(np.sqrt(2.0 * target / W))
 
 
