@@ -18,8 +18,8 @@ Reference: the closed form (agreement with mpmath checked).  Also: error against
 Chebyshev points n (table + PNG).
 """
 
+import argparse
 import os
-import sys
 import tempfile
 import time
 
@@ -205,4 +205,8 @@ def main(png=None):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else None)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("png", nargs="?", metavar="out.png",
+                    help="also plot the error against the number of Chebyshev points n to this file")
+    a = ap.parse_args()
+    main(a.png)

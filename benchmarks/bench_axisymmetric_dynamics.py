@@ -38,8 +38,8 @@ paper's L = 100 is reachable (its run: benchmarks/bench_fig1.py).
 Benchmarks are not tests: nothing is asserted.
 """
 
+import argparse
 import math
-import sys
 import time
 
 import numpy as np
@@ -245,4 +245,8 @@ def linear_algebra_scaling(quick=False):
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="skip the slowest rows (tightest tolerance, largest uniform maps and matrices)")
+    a = ap.parse_args()
+    main(quick=a.quick)

@@ -19,9 +19,9 @@ is out of reach (tens of GB, hours per factorisation).  Benchmarks are not tests
 asserted.
 """
 
+import argparse
 import cProfile
 import pstats
-import sys
 import time
 
 import numpy as np
@@ -90,7 +90,16 @@ def main(alpha=50.0, wall_time=600.0, steady_tol=1e-6, t_end=500.0, n_max=8, J_t
 
 
 if __name__ == "__main__":
-    opt = dict(zip(sys.argv[1:], sys.argv[2:]))
-    main(alpha=float(opt.get("--alpha", 50.0)), wall_time=float(opt.get("--wall-time", 600.0)),
-         steady_tol=float(opt.get("--steady-tol", 1e-6)), t_end=float(opt.get("--t-end", 500.0)),
-         n_max=int(opt.get("--n-max", 8)), J_tol=float(opt.get("--J-tol", 0.1)))
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--alpha", type=float, default=50.0, help="elastocapillary number (default: %(default)s)")
+    ap.add_argument("--wall-time", type=float, default=600.0,
+                    help="stop after this many seconds (default: %(default)s)")
+    ap.add_argument("--steady-tol", type=float, default=1e-6,
+                    help="steady when the generalised velocity and acceleration are below this (default: %(default)s)")
+    ap.add_argument("--t-end", type=float, default=500.0, help="final time (default: %(default)s)")
+    ap.add_argument("--n-max", type=int, default=8,
+                    help="largest number of radial nodes; above 8 turns radial refinement on (default: %(default)s)")
+    ap.add_argument("--J-tol", type=float, default=0.1,
+                    help="|J - 1| that triggers radial refinement (default: %(default)s)")
+    a = ap.parse_args()
+    main(alpha=a.alpha, wall_time=a.wall_time, steady_tol=a.steady_tol, t_end=a.t_end, n_max=a.n_max, J_tol=a.J_tol)

@@ -14,6 +14,7 @@ The generic numerics are compiled once per installation into the package's own n
 
 from __future__ import annotations
 
+import argparse
 import os
 import subprocess
 import sys
@@ -51,14 +52,18 @@ def report(name, args, repeat_warm=3):
             print(f"    {ln}")
 
 
-def main():
+def main(phase_map=False):
     report("capelastic coexistence --alpha 102 --json", ["coexistence", "--alpha", "102", "--json"], 5)
     report("capelastic profile --alpha 102 (COAS front)", ["profile", "--alpha", "102", "-o", "front.h5", "--overwrite"])
-    if "--phase-map" in sys.argv:
+    if phase_map:
         report("capelastic phase-map", ["phase-map", "-o", "pm.h5", "--plot", "pm.png", "--overwrite"], 2)
         report("capelastic phase-map --material gent --Jm 10",
                ["phase-map", "--material", "gent", "--Jm", "10", "-o", "pm.h5", "--plot", "pm.png", "--overwrite"], 2)
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--phase-map", action="store_true",
+                    help="also time `capelastic phase-map` end to end (neo-Hookean cold and warm, Gent)")
+    a = ap.parse_args()
+    main(phase_map=a.phase_map)

@@ -25,8 +25,8 @@ fields), the radii r_min (neck) and r_max (bead centre) and the energy against t
 Benchmarks are not tests: nothing is asserted.
 """
 
+import argparse
 import math
-import sys
 import time
 
 import numpy as np
@@ -81,5 +81,8 @@ def case(alpha, n=8, N=96):
 
 
 if __name__ == "__main__":
-    for a in ((50.0,) if "--quick" in sys.argv else (50.0, 100.0)):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="alpha = 50 only (default: 50 and 100)")
+    args = ap.parse_args()
+    for a in ((50.0,) if args.quick else (50.0, 100.0)):
         case(a)

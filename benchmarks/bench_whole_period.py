@@ -29,8 +29,8 @@ matrices of a whole period grow as (3 n (2N + 1))^2); the element rows run to th
 four-wavelength one about 11 min).  Benchmarks are not tests: nothing is asserted.
 """
 
+import argparse
 import math
-import sys
 import time
 
 import numpy as np
@@ -107,4 +107,8 @@ def main(quick=False):
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="one fastest wavelength only, without the uniform-map baseline")
+    a = ap.parse_args()
+    main(quick=a.quick)

@@ -24,8 +24,8 @@ Usage:  python examples/fig1_full_dynamics.py [out.png] [--quick]
 
 from __future__ import annotations
 
+import argparse
 import math
-import sys
 
 import numpy as np
 
@@ -88,5 +88,10 @@ def main(out="fig1_full_dynamics.png", quick=False):
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(out=args[0] if args else "fig1_full_dynamics.png", quick="--quick" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default="fig1_full_dynamics.png", metavar="out.png",
+                    help="output figure (default: %(default)s)")
+    ap.add_argument("--quick", action="store_true",
+                    help="alpha = 10 only, steady_tol 1e-5 (about 4 s; what the tests use)")
+    a = ap.parse_args()
+    main(a.out, quick=a.quick)

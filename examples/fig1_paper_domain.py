@@ -26,7 +26,7 @@ whose step fails is recorded in its file (status "failed", its last accepted sta
 not finished; the other alphas go on.
 
 Run time (2 cores, 2026-12-18): see docs/examples.md (alpha = 50: the issue's 10-minute goal).
-``--quick`` (L = 20, alpha = 10, to t = 40: about 10 s) is what the tests use.
+``--quick`` (L = 20, alpha = 10, to t = 100) is what the tests use.
 
 Usage:  python examples/fig1_paper_domain.py [out.png] [--quick] [--alpha A] [--wall-time S]
 Import: ``main(out=None, quick=False, alphas=None, wall_time=None) -> dict``.
@@ -34,7 +34,7 @@ Import: ``main(out=None, quick=False, alphas=None, wall_time=None) -> dict``.
 
 from __future__ import annotations
 
-import sys
+import argparse
 from pathlib import Path
 
 import numpy as np
@@ -157,9 +157,13 @@ def main(out=None, quick=False, alphas=None, wall_time=None) -> dict:
 
 
 if __name__ == "__main__":
-    _opt = dict(zip(sys.argv[1:], sys.argv[2:]))
-    _vals = {i + 1 for i, a in enumerate(sys.argv[1:], 1) if a in ("--alpha", "--wall-time")}
-    _args = [a for i, a in enumerate(sys.argv[1:], 1) if not a.startswith("--") and i not in _vals]
-    main(_args[0] if _args else None, quick="--quick" in sys.argv,
-         alphas=[float(_opt["--alpha"])] if "--alpha" in _opt else None,
-         wall_time=float(_opt["--wall-time"]) if "--wall-time" in _opt else None)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default=DEFAULT_OUT, metavar="out.png",
+                    help="output figure (default: %(default)s)")
+    ap.add_argument("--quick", action="store_true", help="L = 20, alpha = 10 only, a 5 %% start (what the tests use)")
+    ap.add_argument("--alpha", type=float, metavar="A",
+                    help="run this alpha only (default: 10, 50, 100 and 500; ignored with --quick)")
+    ap.add_argument("--wall-time", type=float, metavar="S",
+                    help="stop each run after S seconds; the next call resumes it from its file")
+    a = ap.parse_args()
+    main(a.out, quick=a.quick, alphas=None if a.alpha is None else [a.alpha], wall_time=a.wall_time)

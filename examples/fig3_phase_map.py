@@ -30,7 +30,7 @@ Import: ``main(out=None, quick=False, full=False, full_dynamics=False) -> dict``
 
 from __future__ import annotations
 
-import sys
+import argparse
 
 import numpy as np
 
@@ -131,6 +131,14 @@ def main(out=None, quick=False, full=False, full_dynamics=False) -> dict:
 
 
 if __name__ == "__main__":
-    _args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(_args[0] if _args else None, quick="--quick" in sys.argv, full="--full" in sys.argv,
-         full_dynamics="--full-dynamics" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default=DEFAULT_OUT, metavar="out.png",
+                    help="output figure (default: %(default)s)")
+    ap.add_argument("--quick", action="store_true", help="8 points per curve, no time-stepped runs")
+    ap.add_argument("--full", action="store_true",
+                    help="add the full axisymmetric selected states at alpha = 10, 20, 50, 100 (about 12 s more)")
+    ap.add_argument("--full-dynamics", action="store_true",
+                    help="add final states of the full axisymmetric dynamics at alpha = 10, 50, 100, 500 "
+                         "(about 5 min more)")
+    a = ap.parse_args()
+    main(a.out, quick=a.quick, full=a.full, full_dynamics=a.full_dynamics)

@@ -9,7 +9,7 @@ The full and slender fastest modes are printed.
 Runs in about 3 s (2 cores).  Usage:  python examples/fig4_dispersion.py [out.png]
 """
 
-import sys
+import argparse
 
 import numpy as np
 
@@ -79,4 +79,8 @@ def main(path="fig4_dispersion.png", nq=40):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "fig4_dispersion.png")
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default="fig4_dispersion.png", metavar="out.png",
+                    help="output figure (default: %(default)s)")
+    a = ap.parse_args()
+    main(a.out)

@@ -23,8 +23,8 @@ Usage:  python examples/full_dynamics_domains.py [out.png] [--quick]
 
 from __future__ import annotations
 
+import argparse
 import math
-import sys
 
 import numpy as np
 
@@ -88,5 +88,9 @@ def main(out="full_dynamics_domains.png", quick=False):
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(out=args[0] if args else "full_dynamics_domains.png", quick="--quick" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default="full_dynamics_domains.png", metavar="out.png",
+                    help="output figure (default: %(default)s)")
+    ap.add_argument("--quick", action="store_true", help="short transients (about 15 s; what the tests use)")
+    a = ap.parse_args()
+    main(a.out, quick=a.quick)

@@ -25,7 +25,7 @@ Import: ``main(out=None, quick=False) -> dict``.
 
 from __future__ import annotations
 
-import sys
+import argparse
 
 import numpy as np
 
@@ -104,5 +104,9 @@ def main(out=None, quick=False) -> dict:
 
 
 if __name__ == "__main__":
-    _args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(_args[0] if _args else None, quick="--quick" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default=DEFAULT_OUT, metavar="out.png",
+                    help="output figure (default: %(default)s)")
+    ap.add_argument("--quick", action="store_true", help="5 points per curve, no time-stepped runs")
+    a = ap.parse_args()
+    main(a.out, quick=a.quick)

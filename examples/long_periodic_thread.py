@@ -23,8 +23,8 @@ Usage:  python examples/long_periodic_thread.py [out.png] [--quick]
 
 from __future__ import annotations
 
+import argparse
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -99,5 +99,10 @@ def main(out="long_periodic_thread.png", quick=False) -> dict:
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    main(out=args[0] if args else "long_periodic_thread.png", quick="--quick" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", nargs="?", default="long_periodic_thread.png", metavar="out.png",
+                    help="output figure (default: %(default)s)")
+    ap.add_argument("--quick", action="store_true",
+                    help="alpha = 10, two wavelengths, a 5 %% start, to t = 60 (what the tests use)")
+    a = ap.parse_args()
+    main(a.out, quick=a.quick)

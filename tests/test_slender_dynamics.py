@@ -469,15 +469,14 @@ def test_cli_fastest_mode_and_evolve(capsys, tmp_path):
     assert main(["evolve", "--alpha", "50", "--Oh", "-1", "--length", "16", "-o", str(out), "--json"]) == 2
 
 
-def test_example_fig1_quick(tmp_path, monkeypatch):
+def test_example_fig1_quick(tmp_path):
     import runpy
     from pathlib import Path
 
     pytest.importorskip("matplotlib")
     out = tmp_path / "fig1.png"
-    monkeypatch.setattr("sys.argv", ["fig1_final_profiles.py", str(out), "--quick"])
     g = runpy.run_path(str(Path(__file__).parents[1] / "examples" / "fig1_final_profiles.py"), run_name="not_main")
-    res = g["main"]()
+    res = g["main"](str(out), quick=True)
     assert out.exists()
     # softer threads thin more: the string of alpha = 500 is thinner than that of alpha = 10
     assert res[500.0].h_min < 0.5 * res[10.0].h_min
