@@ -370,6 +370,34 @@ def test_the_step_projection_restores_J_with_a_stale_matrix(nh10, basis):
     assert abs(out[0] - 20.0) < 1e-11
 
 
+@pytest.mark.parametrize("basis", ["elements", "fourier"])
+def test_a_stall_at_the_rounding_floor_after_a_fast_contraction_is_accepted(nh10, basis, monkeypatch):
+    """The step's projection with a matrix factored near the state contracts fast and then stalls
+    at the rows' rounding floor: on spectral elements that ends the projection, without the exact
+    projection (which ended within 3x of the same floor on the Fig. 1 runs and cost 0.3-1.1 s a
+    step at N > 700).  CONSTRAINT_TOL = 0 makes every iteration end in a stall.  The global bases
+    keep the plain rule: the exact projection follows."""
+    from capelastic.solvers.axisymmetric import dynamics as dy
+
+    monkeypatch.setattr(dy, "CONSTRAINT_TOL", 0.0)
+    ends = "clamp" if basis == "elements" else "mirror"
+    run = dy.Run(nh10, 1.0, AxialMap.uniform(20.0), 6, 32, ends, basis)
+    d = run.dyn
+    rhs, factor, solve, diag, project = run.callbacks()
+    y = run.project(d.perturbed_state(0.3, [1.0, 0.4]))
+    assert factor(y, np.array([1.0]), None, None) == 1  # a matrix factored at the state
+    rng = np.random.default_rng(3)
+    y[d.su] += 1e-5 * rng.standard_normal(d.nu)
+    r0 = np.max(np.abs(d.constraint(y)))
+    assert r0 > 1e-7
+    calls = []
+    exact = run.project_positions
+    monkeypatch.setattr(run, "project_positions", lambda yy, tol=1e-13: calls.append(1) or exact(yy, tol))
+    assert project(y, y.copy(), None, None) == 1
+    assert np.max(np.abs(d.constraint(y))) < 1e-12
+    assert len(calls) == (0 if basis == "elements" else 1)
+
+
 def test_incompressibility_defect_converges_spectrally_in_n(nh10):
     """|J - 1| at the elastic points (between the pressure points, where J = 1 is imposed) is the
     discretisation error of incompressibility: rounding on the cylinder, and on the periodic

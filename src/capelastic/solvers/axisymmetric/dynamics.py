@@ -68,6 +68,13 @@ ROUNDING_FLOOR = 1e-7
 #: this -- a stale matrix in the step's projection -- goes on to CONSTRAINT_TOL).  Spectral
 #: elements only: the global bases keep the plain rule.
 STALL = 0.9
+#: ... and a stall of the step's projection after a contraction by this factor at least (in one
+#: of its earlier iterations) is the rows' rounding floor, not a stale matrix: a chord iteration
+#: contracts at a steady rate, and only rounding stops it at once.  Measured on the Fig. 1 runs
+#: (alpha = 10 to t = 500 and 50 to t = 150): every such stall (76 of 195 projections at
+#: alpha = 10) ended within 3x of where the exact projection then ended (below 2e-12); the exact
+#: projection after it cost 0.3-1.1 s a step at N > 700 and lowered nothing.
+FAST = 0.5
 #: A rebuilt map at a raised N must bring the axial tail to this fraction of space_tol (at the
 #: current N, below space_tol suffices: N is raised only when the map alone cannot do it).
 REMAP_MARGIN = 0.5
@@ -131,8 +138,11 @@ class Run:
             # tolerance: Newton steps on g(u) = 0 alone with the factored matrix
             changed = 0
             prev = np.inf
-            floor = ROUNDING_FLOOR if self.cell.sparse else 0.0  # the global bases: as before
+            # the global bases: as before (no floor; a stall is a residual that does not fall)
+            floor, stall = (ROUNDING_FLOOR, STALL) if self.cell.sparse else (0.0, 1.0)
             best, best_u = np.inf, y[dyn.su].copy()
+            fast = False  # has an iteration contracted by FAST at least?
+            at_floor = False  # stalled at the rounding floor after a fast contraction
             for _ in range(12):  # contracts at the staleness of the factored matrix
                 g = dyn.constraint(y)
                 if g is None:
@@ -140,10 +150,14 @@ class Run:
                 res = float(np.max(np.abs(g)))
                 if res < best:
                     best, best_u = res, y[dyn.su].copy()
-                # converged; stalled at the floor; or not contracting at all (a matrix factored
-                # far from this state: its Newton steps diverge)
-                if res <= CONSTRAINT_TOL or (res <= floor and res > STALL * prev) or res >= prev:
+                if res <= CONSTRAINT_TOL:
                     break
+                # stalled: at the rows' rounding floor (where the residual is noise and may
+                # rise), or not contracting at all (a matrix factored far from this state)
+                if res > stall * prev:
+                    at_floor = fast and res <= floor
+                    break
+                fast = fast or res <= FAST * prev
                 prev = res
                 y[dyn.su] += self.newton.constraint_correction(g)
                 changed = 1
@@ -151,10 +165,11 @@ class Run:
                 y[dyn.su] = best_u  # the best state of the iteration (the last one if it contracted)
             if not np.isfinite(best):
                 return changed  # outside the equations' domain: the controller rejects the step
-            if best > CONSTRAINT_TOL:
-                # the factored matrix contracts too slowly (it may be many steps old), and a stall
-                # of its iteration is not the rows' rounding floor (measured on the Fig. 1 domain
-                # at alpha = 10 with newton_tol 3e-2: stops near 1e-9, volume excursions of 2.7e-9):
+            if best > CONSTRAINT_TOL and not at_floor:
+                # the factored matrix contracts too slowly (it may be many steps old), or its
+                # iteration stalls without having contracted fast first (measured on the Fig. 1
+                # domain at alpha = 10 with newton_tol 3e-2: 12 iterations at a rate of 0.25-0.35
+                # end near 1e-9, volume excursions of 2.7e-9):
                 # the exact projection, whose Newton steps on the constraint converge
                 # quadratically, down to the rows' rounding floor (5.7e-13 there)
                 try:
