@@ -11,8 +11,9 @@ t ~ 150; then the beads drift slowly, see examples/fig1_paper_domain.py) or ``--
 
 Reported: status and final time, unknowns, steps (accepted, rejected), Newton iterations and
 factorisations, the time per step, and where the time goes (cProfile of the whole run, grouped:
-Newton-matrix assembly, sparse LU, residuals, refinements and projections, output).  The
-baseline a user would otherwise write is the same scheme on the global (dense) Lobatto basis: its
+Newton-matrix assembly, sparse LU, residuals, refinements, the projections onto J = 1 after the
+steps, output; cumulative times, so the groups overlap: the LU rows include the projections'
+Schur-complement LUs and solves).  The baseline a user would otherwise write is the same scheme on the global (dense) Lobatto basis: its
 cost per Newton matrix at the final number of unknowns is extrapolated (n^3 for LAPACK's LU, n^2
 for the dense assembly) from the measured rows of ``bench_axisymmetric_dynamics.py`` -- running it
 is out of reach (tens of GB, hours per factorisation).  Benchmarks are not tests: nothing is
@@ -39,6 +40,7 @@ def _groups(stats):
             "LU solves": ("mechanics.py", "solve"),
             "residual evaluations (rhs)": ("axisymmetric_dynamics.py", "rhs"),
             "refinements (transfer, projection)": ("dynamics.py", "_adapt"),
+            "projections onto J = 1 after the steps": ("dynamics.py", "project_step"),
             "diagnostics per step": ("axisymmetric_dynamics.py", "diagnostics"),
             "snapshots and checkpoints": ("runs.py", "flush")}
     out = {}

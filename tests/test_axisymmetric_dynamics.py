@@ -398,6 +398,36 @@ def test_a_stall_at_the_rounding_floor_after_a_fast_contraction_is_accepted(nh10
     assert len(calls) == (0 if basis == "elements" else 1)
 
 
+@pytest.mark.parametrize("basis", ["elements", "fourier"])
+def test_the_exact_projection_keeps_its_schur_complement_while_it_contracts(nh10, basis, monkeypatch):
+    """The exact projection onto J = 1 (transfers, and steps whose projection with the factored
+    matrix did not reach the floor) builds G M^-1 G^T once and keeps it while each correction
+    lowers the residual 10x: from a state off by 1e-3 one build instead of Newton's three, to the
+    same tolerance.  The two end points differ at second order in the offset (both lie on J = 1;
+    the projection is the closest point only to first order)."""
+    from capelastic.solvers.axisymmetric import dynamics as dy
+
+    ends = "clamp" if basis == "elements" else "mirror"
+    run = dy.Run(nh10, 1.0, AxialMap.uniform(20.0), 6, 32, ends, basis)
+    d, c = run.dyn, run.cell
+    y = run.project(d.perturbed_state(0.3, [1.0, 0.4]))
+    amp = 1e-3
+    y[d.su] += amp * np.random.default_rng(3).standard_normal(d.nu)
+    assert np.max(np.abs(d.constraint(y))) > 1e-2
+    builds = []
+    jac = c.constraint_jacobian
+    monkeypatch.setattr(c, "constraint_jacobian", lambda x: builds.append(1) or jac(x))
+    lazy = run.project_positions(y)
+    n_lazy = len(builds)
+    builds.clear()
+    monkeypatch.setattr(dy, "SCHUR_UPDATE", 0.0)  # a new Schur complement at every iteration: Newton
+    newton = run.project_positions(y)
+    assert n_lazy == 1 and len(builds) == 3
+    for yy in (lazy, newton):
+        assert np.max(np.abs(d.constraint(yy))) <= 1e-13
+    assert 0 < np.max(np.abs(lazy - newton)) < 5 * amp**2
+
+
 def test_incompressibility_defect_converges_spectrally_in_n(nh10):
     """|J - 1| at the elastic points (between the pressure points, where J = 1 is imposed) is the
     discretisation error of incompressibility: rounding on the cylinder, and on the periodic

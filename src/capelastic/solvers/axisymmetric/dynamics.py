@@ -75,6 +75,13 @@ STALL = 0.9
 #: alpha = 10) ended within 3x of where the exact projection then ended (below 2e-12); the exact
 #: projection after it cost 0.3-1.1 s a step at N > 700 and lowered nothing.
 FAST = 0.5
+#: Iterations of the exact projection onto J = 1 (transfers, and steps whose projection with the
+#: factored matrix did not reach the floor) ...
+PROJECTION_ITERATIONS = 16
+#: ... whose Schur complement is updated only where a correction contracted the residual by less
+#: than this (from a state off by 1e-3: one update instead of Newton's three, tested; on the Fig. 1
+#: run at alpha = 50 the 23 refinements then cost 36 s instead of 62 s, docs/benchmarks.md)
+SCHUR_UPDATE = 0.1
 #: A rebuilt map at a raised N must bring the axial tail to this fraction of space_tol (at the
 #: current N, below space_tol suffices: N is raised only when the map alone cannot do it).
 REMAP_MARGIN = 0.5
@@ -133,7 +140,7 @@ class Run:
             out[:] = dyn.diagnostics(y)
             return 1
 
-        def project(y, yprev, w, iw):
+        def project_step(y, yprev, w, iw):
             # the position constraint (hence the volume) to rounding, not just to the Newton
             # tolerance: Newton steps on g(u) = 0 alone with the factored matrix
             changed = 0
@@ -180,7 +187,7 @@ class Run:
                 changed = 1
             return changed
 
-        return rhs, self.newton.factor, self.newton.solve, diag, project
+        return rhs, self.newton.factor, self.newton.solve, diag, project_step
 
     def tails(self, y) -> dict:
         return resolution_tails(self.cell, self.dyn.x_of(y))
@@ -236,28 +243,36 @@ class Run:
     def project_positions(self, y, tol: float = 1e-13) -> np.ndarray:
         r"""The positions of :meth:`project` alone: Newton on :math:`g(u) = 0` in the kinetic metric
         (a copy of y with u moved), to ``tol`` or, on spectral elements, to the rows' rounding
-        floor (below :data:`ROUNDING_FLOOR`)."""
+        floor (below :data:`ROUNDING_FLOOR`).  The Schur complement is kept from one iteration to
+        the next while the residual falls by :data:`SCHUR_UPDATE` at least."""
         d, c = self.dyn, self.cell
         y = y.copy()
         g = None
         prev = np.inf
         floor = ROUNDING_FLOOR if c.sparse else 0.0  # the global bases: as before
-        for _ in range(8):
+        lu = MiGt = None  # the Schur complement of the last update, and M^-1 G^T there
+        for _ in range(PROJECTION_ITERATIONS):
             x = d.x_of(y)
             g = c.constraint_rows(x)
             res = float(np.max(np.abs(g)))
-            # converged, or stalled at the rounding floor of the rows (Newton converges
-            # quadratically: a residual that no longer falls is rounding; see ROUNDING_FLOOR)
+            # converged, or stalled at the rounding floor of the rows (a residual that no longer
+            # falls after a contraction is rounding; see ROUNDING_FLOOR)
             if res <= tol or (res <= floor and res > STALL * prev):
                 break
+            if lu is None or res > SCHUR_UPDATE * prev:
+                # the Schur complement G M^-1 G^T at this state: its product costs most of an
+                # iteration on spectral elements (0.3 s of 0.4 s at N = 1 216), so it is kept while
+                # the iteration contracts by SCHUR_UPDATE at least (a chord: linear convergence
+                # at the rate |delta u| of the first correction; Newton where it is slower)
+                G = c.constraint_jacobian(x)
+                MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
+                try:
+                    lu = factorise(G @ MiGt)
+                except (np.linalg.LinAlgError, FloatingPointError) as exc:
+                    raise ConvergenceError(f"projection onto J = 1: the constraint's Schur complement is singular "
+                                           f"({exc})", {"residual": res}) from None
             prev = res
-            G = c.constraint_jacobian(x)
-            MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
-            try:
-                y[d.su] -= MiGt @ _solve(G @ MiGt, g)
-            except np.linalg.LinAlgError as exc:
-                raise ConvergenceError(f"projection onto J = 1: the constraint's Schur complement is singular ({exc})",
-                                       {"residual": res}) from None
+            y[d.su] -= MiGt @ lu.solve(g)
         else:
             raise ConvergenceError(f"projection onto J = 1 (initial state or transfer) did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
