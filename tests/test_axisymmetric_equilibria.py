@@ -318,6 +318,8 @@ def test_newton_failure_reports_its_history():
     with pytest.raises(ce.ConvergenceError) as e:
         solve(Bad(), np.array([1.0]), max_iter=20)
     assert "history" in e.value.diagnostics
+    # x = 0 after one Newton step: J = 0 is a zero pivot, an error that says so (LAPACK only warns)
+    assert "singular Jacobian at iteration 1" in str(e.value)
 
 
 def test_energies_the_full_model_cannot_take_are_refused():

@@ -37,6 +37,8 @@ from __future__ import annotations
 import math
 import time
 
+import warnings
+
 import numpy as np
 import scipy.linalg as sla
 
@@ -48,10 +50,16 @@ _REJECT = (FloatingPointError, AdmissibilityError, ValueError, np.linalg.LinAlgE
 
 
 class _Factor:
-    """Dense LU (LAPACK getrf)."""
+    """Dense LU (LAPACK getrf).  A zero pivot raises numpy.linalg.LinAlgError (LAPACK only warns,
+    and its solve would return inf or NaN)."""
 
     def __init__(self, A):
-        self.lu = sla.lu_factor(A, check_finite=False)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", sla.LinAlgWarning)
+            self.lu = sla.lu_factor(A, check_finite=False)
+        d = np.diag(self.lu[0])
+        if not np.all(np.isfinite(d)) or np.min(np.abs(d)) == 0.0:
+            raise np.linalg.LinAlgError("singular matrix (a zero pivot in the LU)")
 
     def solve(self, b):
         return sla.lu_solve(self.lu, b, check_finite=False)
