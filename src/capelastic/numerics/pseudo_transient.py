@@ -146,6 +146,12 @@ def solve(problem, x0, *, pseudo_transient: bool = False, metric="mass", tau0: f
         hist.append(dict(it=it, kind=kind, tau=tau, lam=lam, merit=mn, step=step, t=time.perf_counter() - t_start,
                          **(problem.residual_norms(Rn) if Rn is not None else {})))
 
+    def factor(A):
+        try:
+            return _Factor(A)
+        except (np.linalg.LinAlgError, ValueError) as exc:
+            raise ConvergenceError(f"{what}: singular Jacobian at iteration {it}: {exc}", {"history": hist}) from None
+
     for it in range(max_iter):
         newton = tau >= tau_newton
         # ---- chord step with the previous Newton factorisation
@@ -171,10 +177,7 @@ def solve(problem, x0, *, pseudo_transient: bool = False, metric="mass", tau0: f
             raise ConvergenceError(f"{what}: Jacobian failed at iteration {it}: {exc}", {"history": hist}) from None
         if not newton and Mm is None:
             Mm = _metric(problem, x, J, metric)  # frozen at the first state: a metric need not follow
-        try:
-            lu = _Factor(J if newton else J + Mm / tau)
-        except (np.linalg.LinAlgError, ValueError) as exc:
-            raise ConvergenceError(f"{what}: singular Jacobian at iteration {it}: {exc}", {"history": hist}) from None
+        lu = factor(J if newton else J + Mm / tau)
         nfact += 1
         lu_is_newton = newton
         dx = lu.solve(-R)
@@ -184,7 +187,7 @@ def solve(problem, x0, *, pseudo_transient: bool = False, metric="mass", tau0: f
                 if ratio <= max_change:
                     break
                 tau /= 4 * ratio / max_change
-                lu = _Factor(J + Mm / tau)
+                lu = factor(J + Mm / tau)
                 nfact += 1
                 dx = lu.solve(-R)
         lam = min(1.0, max_change / max(problem.relative_change(x, dx), 1e-300)) if newton else 1.0
@@ -204,7 +207,7 @@ def solve(problem, x0, *, pseudo_transient: bool = False, metric="mass", tau0: f
                 lam *= 0.5
             else:
                 tau /= 4
-                lu = _Factor(J + Mm / tau)
+                lu = factor(J + Mm / tau)
                 nfact += 1
                 dx = lu.solve(-R)
         step = float(lam * np.max(np.abs(dx * scale)))

@@ -161,10 +161,10 @@ class Run:
                     break
                 # stalled: at the rows' rounding floor (where the residual is noise and may
                 # rise), or not contracting at all (a matrix factored far from this state)
-                if res > stall * prev:
+                if res >= stall * prev:
                     at_floor = fast and res <= floor
                     break
-                fast = fast or res <= FAST * prev
+                fast = fast or (np.isfinite(prev) and res <= FAST * prev)
                 prev = res
                 y[dyn.su] += self.newton.constraint_correction(g)
                 changed = 1
@@ -251,15 +251,21 @@ class Run:
         prev = np.inf
         floor = ROUNDING_FLOOR if c.sparse else 0.0  # the global bases: as before
         lu = MiGt = None  # the Schur complement of the last update, and M^-1 G^T there
+        fresh = False  # was the last correction made with a Schur complement of its own iterate?
+        best, best_y = np.inf, y
         for _ in range(PROJECTION_ITERATIONS):
             x = d.x_of(y)
             g = c.constraint_rows(x)
             res = float(np.max(np.abs(g)))
-            # converged, or stalled at the rounding floor of the rows (a residual that no longer
-            # falls after a contraction is rounding; see ROUNDING_FLOOR)
-            if res <= tol or (res <= floor and res > STALL * prev):
+            if res < best:
+                best, best_y = res, y.copy()
+            # converged, or stalled at the rounding floor of the rows after a Newton step (a
+            # residual that no longer falls then is rounding; see ROUNDING_FLOOR); a stall of a
+            # kept Schur complement gets a fresh one first
+            if res <= tol or (res <= floor and res > STALL * prev and fresh):
                 break
-            if lu is None or res > SCHUR_UPDATE * prev:
+            fresh = lu is None or res > SCHUR_UPDATE * prev
+            if fresh:
                 # the Schur complement G M^-1 G^T at this state: its product costs most of an
                 # iteration on spectral elements (0.3 s of 0.4 s at N = 1 216), so it is kept while
                 # the iteration contracts by SCHUR_UPDATE at least (a chord: linear convergence
@@ -268,7 +274,7 @@ class Run:
                 MiGt = d.mass_inverse(y[d.su], sparse=True) @ G.T
                 try:
                     lu = factorise(G @ MiGt)
-                except (np.linalg.LinAlgError, FloatingPointError) as exc:
+                except (np.linalg.LinAlgError, FloatingPointError, ValueError) as exc:
                     raise ConvergenceError(f"projection onto J = 1: the constraint's Schur complement is singular "
                                            f"({exc})", {"residual": res}) from None
             prev = res
@@ -276,7 +282,7 @@ class Run:
         else:
             raise ConvergenceError(f"projection onto J = 1 (initial state or transfer) did not converge (|J - 1| = "
                                    f"{np.max(np.abs(g)):.3g})", {"residual": float(np.max(np.abs(g)))})
-        return y
+        return best_y  # at a stall the last iterate may be above the best by rounding
 
     # ------------------------------------------------------------------ output
     def snapshot(self, t, y) -> tuple:
